@@ -144,7 +144,7 @@ static double sensor_us(const occ_model *m, const occ_data *d, long n)
 }
 
 typedef struct split {
-    double total, ctrl, sensors, producers, ode, passive, drivers, outputs, outputs_bare;
+    double total, ctrl, sensors, producers, ode, damping, passive, drivers, outputs, outputs_bare;
 } split;
 
 static int time_step(const occ_model *m, double h, int repeats, long steps)
@@ -174,6 +174,7 @@ static int time_step(const occ_model *m, double h, int repeats, long steps)
                             sensor_us(m, a.d, steps),
                             (pa.producers - pa0.producers) * per,
                             (pa.ode - pa0.ode) * per,
+                            (pa.damping - pa0.damping) * per,
                             (pa.passive - pa0.passive) * per,
                             (pa.drivers - pa0.drivers) * per,
                             (pa.outputs - pa0.outputs) * per,
@@ -203,12 +204,14 @@ static int time_step(const occ_model *m, double h, int repeats, long steps)
             f[5][r] = sp[r].passive + sp[r].drivers;
             f[6][r] = sp[r].outputs_bare;
             f[7][r] = sp[r].ctrl;
+            f[8][r] = sp[r].damping;
         }
-        double v[8];
-        for (int i = 0; i < 8; i++) v[i] = median(f[i], n);
-        printf("|   split | controllers %.2f | sensors %.2f | muscles %.2f | ODE %.2f | passive laws + drivers %.2f | "
-               "joint outputs %.2f | (controller step %.2f, rest %.2f) |\n",
-               v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[0] - (v[1] + v[2] + v[3] + v[4] + v[5] + v[6]));
+        double v[9];
+        for (int i = 0; i < 9; i++) v[i] = median(f[i], n);
+        printf("|   split | controllers %.2f | sensors %.2f | muscles %.2f | ODE %.2f | joint damping %.2f | "
+               "passive laws + drivers %.2f | joint outputs %.2f | (controller step %.2f, rest %.2f) |\n",
+               v[1], v[2], v[3], v[4], v[8], v[5], v[6], v[7],
+               v[0] - (v[1] + v[2] + v[3] + v[4] + v[8] + v[5] + v[6]));
     }
     free(us);
     free(sp);

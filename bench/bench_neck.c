@@ -114,7 +114,7 @@ typedef struct chain_result {
     int identical, ok;
     double head_rot_z, head_pitch_peer, max_level_z;
     double allocs_ours, allocs_all; /* per timed step, max over the repeats */
-    double prof[4], prof_total;     /* (b): us/step per phase, median over repeats */
+    double prof[5], prof_total;     /* (b): us/step per phase, median over repeats */
 } chain_result;
 
 /* Runs the peer protocol on one step; profile = 1 also collects the per-phase split. */
@@ -123,8 +123,8 @@ static int run_chain(const occ_model *m, double dt, const opts *o, int profile, 
     char err[1024];
     int R = o->repeats;
     long N = o->steps, ns = lround(1.0 / dt);
-    double *us = calloc((size_t)R, sizeof *us), *ph[4];
-    for (int i = 0; i < 4; i++) ph[i] = calloc((size_t)R, sizeof(double));
+    double *us = calloc((size_t)R, sizeof *us), *ph[5];
+    for (int i = 0; i < 5; i++) ph[i] = calloc((size_t)R, sizeof(double));
     memset(res, 0, sizeof *res);
     res->identical = 1;
     int status = 0;
@@ -159,6 +159,7 @@ static int run_chain(const occ_model *m, double dt, const opts *o, int profile, 
         ph[1][k] = 1e6 * (p1.passive - p0.passive) / (double)N;
         ph[2][k] = 1e6 * (p1.ode - p0.ode) / (double)N;
         ph[3][k] = 1e6 * (p1.outputs - p0.outputs) / (double)N;
+        ph[4][k] = 1e6 * (p1.damping - p0.damping) / (double)N;
         double ao = (double)(a1 - a0) / (double)N, aa = (double)(b1 - b0) / (double)N;
         if (ao > res->allocs_ours) res->allocs_ours = ao;
         if (aa > res->allocs_all) res->allocs_all = aa;
@@ -190,13 +191,13 @@ static int run_chain(const occ_model *m, double dt, const opts *o, int profile, 
         }
         res->us_med = median(us, R);
         res->prof_total = 0;
-        for (int i = 0; i < 4; i++) {
+        for (int i = 0; i < 5; i++) {
             res->prof[i] = median(ph[i], R);
             res->prof_total += res->prof[i];
         }
     }
     free(us);
-    for (int i = 0; i < 4; i++) free(ph[i]);
+    for (int i = 0; i < 5; i++) free(ph[i]);
     return status;
 }
 
@@ -315,9 +316,10 @@ static int section_b(const occ_model *m, const occ_scenario *s, const opts *o, c
            o->repeats, o->steps);
     if (run_chain(m, 5e-4, o, 1, &r)) return 1;
     printf("| phase | us/step | share |\n|---|---|---|\n");
-    static const char *names[4] = {"drivers and loads", "passive laws (joint coordinates, laws, AMotor rows)",
-                                   "ODE dWorldStep", "outputs (accelerations, divergence, joint outputs)"};
-    for (int i = 0; i < 4; i++)
+    static const char *names[5] = {"drivers and loads", "passive laws (joint coordinates, laws)",
+                                   "ODE dWorldStep", "outputs (accelerations, divergence, joint outputs)",
+                                   "joint damping (joint-space solve and its correction)"};
+    for (int i = 0; i < 5; i++)
         printf("| %s | %.3f | %.1f %% |\n", names[i], r.prof[i], 100 * r.prof[i] / r.prof_total);
     printf("| sum of the phases | %.3f | 100 %% |\n", r.prof_total);
     printf("| whole loop with profile = 1 (median) | %.3f | |\n", r.us_med);

@@ -68,9 +68,9 @@ static void print_split(const char *label, const result *r, double h)
     double us = 1e6 * st->step_seconds / (double)steps;
     const occ_step_profile *p = &st->profile;
     printf("%-22s %8.1f us/step  %6.1fx real time (steps only)\n", label, us, h / (us * 1e-6));
-    printf("  split per step [us]: ODE %.1f, collision %.1f, contact forces %.1f, other producers %.1f, "
-           "passive laws %.1f, drivers %.1f, outputs %.1f, controllers %.1f\n",
-           1e6 * p->ode / steps, 1e6 * st->contact_collision / steps, 1e6 * st->contact_forces / steps,
+    printf("  split per step [us]: ODE %.1f, joint damping %.1f, collision %.1f, contact forces %.1f, "
+           "other producers %.1f, passive laws %.1f, drivers %.1f, outputs %.1f, controllers %.1f\n",
+           1e6 * p->ode / steps, 1e6 * p->damping / steps, 1e6 * st->contact_collision / steps, 1e6 * st->contact_forces / steps,
            1e6 * (p->producers - st->contact_collision - st->contact_forces) / steps, 1e6 * p->passive / steps,
            1e6 * p->drivers / steps, 1e6 * p->outputs / steps, 1e6 * st->controller_seconds / steps);
 }

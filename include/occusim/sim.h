@@ -39,6 +39,9 @@ typedef struct occ_sim_def {
     int implicit_stiffness;   /* 1 (default): add tangent stiffness * step to the implicit damping */
     int profile;              /* 1: accumulate wall time per phase of the step (occ_data_profile) */
     int muscles_off;          /* 1: the model's muscles apply no force (a ligamentous neck) */
+    int ode_damping_rows;     /* 0 (default): joint damping implicit in joint space (tree inertia,
+                                 docs/architecture.md); 1: as ODE constraint rows (slower: ODE's
+                                 dense step grows with the cube of its rows) */
 } occ_sim_def;
 
 occ_sim_def occ_sim_def_default(void);
@@ -161,6 +164,7 @@ void occ_data_geom_pose(const occ_data *data, int geom, double pos[3], double ro
 typedef struct occ_step_profile {
     double drivers;  /* kinematic drivers and loads */
     double passive;  /* passive joint laws */
+    double damping;  /* the joint-space implicit damping solve */
     double producers; /* force producers (muscles, contact, ...) */
     double ode;      /* dWorldStep */
     double outputs;  /* accelerations, divergence check, joint outputs */

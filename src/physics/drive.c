@@ -16,6 +16,7 @@ static void drive_about(occ_data *d, int b, const occ_motion *motion, const doub
     vec_copy(db->com0, dBodyGetPosition(d->body[b]));
     memcpy(db->rot0, R, sizeof R);
     dBodySetKinematic(d->body[b]);
+    d->dt.dirty = 1; /* one body fewer in the joint-space damping */
 }
 
 int occ_data_drive(occ_data *d, int body, const occ_motion *motion)

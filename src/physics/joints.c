@@ -222,6 +222,18 @@ static void set_damping(occ_data *d, int j, int k, double c)
     }
 }
 
+/* Routes a joint axis's implicit damping: to the joint-space solve when it owns the joint,
+ * otherwise to ODE's rows. */
+static void give_damping(occ_data *d, int j, int k, double c)
+{
+    int first = d->def.ode_damping_rows ? -1 : d->dt.joint_dof[j];
+    if (first >= 0) {
+        d->dt.D[first + k] = c;
+        c = 0;
+    }
+    set_damping(d, j, k, c);
+}
+
 /* Applies a joint's explicit passive forces and sets its implicit damping rows, from the
  * coordinates computed at the end of the previous step (the state has not changed since). */
 int sim_apply_passive(occ_data *d, int j, double h)
@@ -241,7 +253,7 @@ int sim_apply_passive(occ_data *d, int j, double h)
         dJointID id = d->constraint[j];
         /* at a stop ODE would apply a powered motor's full force explicitly: switch it off there */
         int at_stop = jt->has_limit && (q[0] >= jt->upper || q[0] <= jt->lower);
-        set_damping(d, j, 0, at_stop ? 0 : c_impl[0]);
+        give_damping(d, j, 0, at_stop ? 0 : c_impl[0]);
         if (jt->kind == OCC_JOINTKIND_PRISMATIC)
             dJointAddSliderForce(id, -Qel[0]); /* ODE pushes the parent along +axis */
         else
@@ -255,7 +267,7 @@ int sim_apply_passive(occ_data *d, int j, double h)
     occ_mat_vec(RJ, tau, tw);
     dBodyAddTorque(c, tw[0], tw[1], tw[2]);
     dBodyAddTorque(p, -tw[0], -tw[1], -tw[2]);
-    for (int k = 0; k < 3; k++) set_damping(d, j, k, c_impl[k]);
+    for (int k = 0; k < 3; k++) give_damping(d, j, k, c_impl[k]);
     if (jt->n_dof == 6) {
         /* bushing translations: explicit spring and damper at the child origin */
         double F[3], Fw[3], pc[3], Rc[9];

@@ -80,6 +80,7 @@ occ_data *occ_data_create(const occ_model *model, const occ_sim_def *def, char *
         return NULL;
     }
     d->def = dd;
+    d->dt.dirty = 1;
     /* rig parts fixed to a fixed or driven root move with it exactly: kinematic bodies, no joint rows */
     for (int b = 0; b < nb && !dd.free_base; b++) {
         int j = model->bodies[b].parent_joint;
@@ -122,6 +123,7 @@ void occ_data_free(occ_data *d)
     for (int g = 0; d->mesh && d->model && g < d->model->n_geoms; g++)
         if (d->mesh[g]) dGeomTriMeshDataDestroy(d->mesh[g]);
     if (d->world) dWorldDestroy(d->world);
+    sim_damping_free(&d->dt);
     free(d->body);
     free(d->constraint);
     free(d->damper);
@@ -292,6 +294,10 @@ int occ_step(const occ_model *model, occ_data *d)
         occ_ode_disarm(&trap);
         return sim_fail(d, "t = %.6f s: %s", t, trap.message);
     }
+    if (!d->def.ode_damping_rows && d->dt.dirty && sim_damping_layout(d)) {
+        occ_ode_disarm(&trap);
+        return 1;
+    }
     double c0 = profile_clock(d);
     for (int b = 0; b < nb; b++) {
         if (d->driven[b].active) sim_drive_for_step(d, b, t, h);
@@ -311,9 +317,16 @@ int occ_step(const occ_model *model, occ_data *d)
     if (!d->def.muscles_off) sim_apply_muscles(d);
     for (int i = 0; i < d->n_producers; i++) d->producers[i].fn(model, d, d->producers[i].user);
     double c2 = profile_clock(d);
+    if (!d->def.ode_damping_rows && sim_damping_apply(d, h)) {
+        occ_ode_disarm(&trap);
+        return 1;
+    }
+    double c2b = profile_clock(d);
     dWorldStep(d->world, h);
-    occ_ode_disarm(&trap);
     double c3 = profile_clock(d);
+    if (!d->def.ode_damping_rows) sim_damping_correct(d, h);
+    occ_ode_disarm(&trap);
+    double c3b = profile_clock(d);
     d->n_steps++;
     d->time = d->t0 + (double)d->n_steps * h;
     for (int b = 0; b < nb; b++) {
@@ -332,8 +345,9 @@ int occ_step(const occ_model *model, occ_data *d)
         d->profile.drivers += c1 - c0;
         d->profile.passive += c1b - c1;
         d->profile.producers += c2 - c1b;
-        d->profile.ode += c3 - c2;
-        d->profile.outputs += profile_clock(d) - c3;
+        d->profile.damping += (c2b - c2) + (c3b - c3);
+        d->profile.ode += c3 - c2b;
+        d->profile.outputs += profile_clock(d) - c3b;
         d->profile.steps++;
     }
     return status;

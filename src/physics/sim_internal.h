@@ -36,6 +36,32 @@ typedef struct load_entry {
     occ_load load;
 } load_entry;
 
+/* Joint damping made implicit in joint space (damping.c): the layout of the tree DOFs of the
+ * free bodies and the per-step workspace. */
+typedef struct damping_tree {
+    int dirty;            /* the layout is rebuilt before the next step (creation, a new drive) */
+    int n_dof;
+    int *joint_dof;       /* per joint: its first DOF, -1 when ODE rows keep its damping */
+    int *dof_parent;      /* per DOF: the next DOF towards its tree's root, -1 at the root */
+    int *dof_joint;       /* per DOF: its joint, -1 for a free root body's 6 DOFs */
+    unsigned char *dof_rot, *dof_axis; /* rotation (1) or translation; axis 0-2 of the joint frame */
+    double *D;            /* per DOF: damping coefficient of this step (N m s/rad or N s/m) */
+    double *s;            /* per DOF: motion vector (axis, velocity of the reference point), 6 */
+    double *Lp, *diag;    /* M + h D, then its L^T D L factors: per DOF its entries at its
+                             ancestors (packed like anc) and its diagonal */
+    double *x;            /* per DOF: right-hand side, then end-of-step joint velocity */
+    double *x_pred;       /* per DOF: the predicted end-of-step velocity the damping used */
+    double O[3];          /* reference point of this step's motion vectors and inertias */
+    int applied;          /* damping forces were applied this step: correct after it */
+    int *anc, *anc_first; /* per DOF: its ancestor DOFs, nearest first: anc[anc_first[k]..anc_first[k+1]) */
+    double *body_inertia; /* per body: mass and inertia about the COM in body axes, 10 */
+    double *pose;         /* per body: predicted end-of-step COM and axes, 12 */
+    int *base;            /* per body: the kinematic body its tree hangs from; -1 none; -2 not free */
+    int *last_dof;        /* per body: the last DOF on its path from the tree root, -1 none */
+    double *inert;        /* per body: subtree mass, first moment, inertia about the reference, 13 */
+    double *W;            /* per body: subtree momentum + h * wrench about the reference, 6 */
+} damping_tree;
+
 struct occ_data {
     const occ_model *model;
     occ_sim_def def;
@@ -65,6 +91,7 @@ struct occ_data {
     double t0;
     long n_steps;
     occ_step_profile profile;
+    damping_tree dt;
     int failed;
     char error[1024];
 };
@@ -83,6 +110,12 @@ void sim_create_geoms(occ_data *d);
 void sim_create_joint(occ_data *d, int j);
 int sim_apply_passive(occ_data *d, int j, double h);
 int sim_update_joints(occ_data *d);
+
+/* damping.c: joint damping solved in joint space (occ_sim_def.ode_damping_rows = 0). */
+int sim_damping_layout(occ_data *d);
+int sim_damping_apply(occ_data *d, double h);
+void sim_damping_correct(occ_data *d, double h);
+void sim_damping_free(damping_tree *t);
 
 /* drive.c: kinematically driven bodies. */
 void sim_drive_for_step(occ_data *d, int b, double t, double h);

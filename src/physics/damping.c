@@ -1,0 +1,461 @@
+/* damping.c - implicit joint damping solved in joint space instead of as ODE constraint rows.
+ *
+ * ODE's dense step costs the cube of its constraint rows; a damping row per damped joint axis
+ * nearly doubles them. Here the damping of every joint inside a kinematic tree of free bodies
+ * is made implicit with the tree's own joint-space inertia M (composite-rigid-body method,
+ * about a reference point O): the end-of-step joint velocities x of implicit Euler solve
+ *     (M + h D) x = S^T sum over the subtree of (momentum relative to the base + h wrench),
+ * with D the damping coefficients and S the joint motion vectors; the damping forces -D x are
+ * then applied explicitly and ODE integrates the step. M is factorised as L^T D L along the
+ * tree (Featherstone, Rigid Body Dynamics Algorithms, 2008, section 6.5), without fill-in,
+ * stored packed along each DOF's ancestors.
+ * The prediction leaves out the velocity-product terms and the hinge stops; both are small
+ * over one step, and a stop only takes mobility away (the damping stays stable). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "physics/sim_internal.h"
+
+static int joint_has_tree_damping(const occ_joint *jt)
+{
+    switch (jt->kind) {
+    case OCC_JOINTKIND_REVOLUTE:
+    case OCC_JOINTKIND_CONTINUOUS:
+    case OCC_JOINTKIND_PRISMATIC:
+    case OCC_JOINTKIND_SPHERICAL:
+    case OCC_JOINTKIND_BUSHING:
+        return 1;
+    default:
+        return 0;
+    }
+}
+
+void sim_damping_free(damping_tree *t)
+{
+    free(t->joint_dof);
+    free(t->dof_parent);
+    free(t->dof_joint);
+    free(t->dof_rot);
+    free(t->dof_axis);
+    free(t->D);
+    free(t->s);
+    free(t->Lp);
+    free(t->diag);
+    free(t->x);
+    free(t->anc);
+    free(t->anc_first);
+    free(t->body_inertia);
+    free(t->pose);
+    free(t->x_pred);
+    free(t->base);
+    free(t->last_dof);
+    free(t->inert);
+    free(t->W);
+    damping_tree keep = {0};
+    keep.dirty = 1;
+    *t = keep;
+}
+
+/* DOFs of joint j: its coordinates as tree mobilities (a 6-DOF joint: 3 rotations, 3 translations). */
+static int joint_mobilities(const occ_joint *jt) { return jt->kind == OCC_JOINTKIND_FIXED ? 0 : jt->n_dof; }
+
+int sim_damping_layout(occ_data *d)
+{
+    const occ_model *m = d->model;
+    damping_tree *t = &d->dt;
+    int nb = m->n_bodies, nj = m->n_joints;
+    sim_damping_free(t);
+    for (int b = 0; b < nb; b++) {
+        int j = m->bodies[b].parent_joint;
+        if (j >= 0 && m->joints[j].parent >= b)
+            return sim_fail(d, "joint-space damping: body '%s' comes before its parent", m->bodies[b].name);
+    }
+    int n = 0;
+    for (int b = 0; b < nb; b++) {
+        int j = m->bodies[b].parent_joint;
+        if (!sim_is_free(d, b)) continue;
+        n += j < 0 ? 6 : joint_mobilities(&m->joints[j]);
+    }
+    size_t nn = n ? (size_t)n : 1;
+    t->joint_dof = malloc(sizeof(int) * (nj ? nj : 1));
+    t->dof_parent = malloc(sizeof(int) * nn);
+    t->dof_joint = malloc(sizeof(int) * nn);
+    t->dof_rot = malloc(nn);
+    t->dof_axis = malloc(nn);
+    t->D = calloc(nn, sizeof(double));
+    t->s = malloc(sizeof(double) * 6 * nn);
+    t->diag = malloc(sizeof(double) * nn);
+    t->x = malloc(sizeof(double) * nn);
+    t->x_pred = malloc(sizeof(double) * nn);
+    t->anc_first = malloc(sizeof(int) * (nn + 1));
+    t->body_inertia = malloc(sizeof(double) * 10 * nb);
+    t->pose = malloc(sizeof(double) * 12 * nb);
+    t->base = malloc(sizeof(int) * nb);
+    t->last_dof = malloc(sizeof(int) * nb);
+    t->inert = malloc(sizeof(double) * 13 * nb);
+    t->W = malloc(sizeof(double) * 6 * nb);
+    if (!t->joint_dof || !t->dof_parent || !t->dof_joint || !t->dof_rot || !t->dof_axis || !t->D || !t->s ||
+        !t->diag || !t->x || !t->x_pred || !t->anc_first || !t->body_inertia || !t->pose || !t->base || !t->last_dof || !t->inert || !t->W)
+        return sim_fail(d, "out of memory");
+    for (int j = 0; j < nj; j++) t->joint_dof[j] = -1;
+    /* DOFs in body order (parents first), so that every DOF's parent has a smaller index */
+    int k = 0;
+    for (int b = 0; b < nb; b++) {
+        int j = m->bodies[b].parent_joint;
+        t->last_dof[b] = -1;
+        if (!sim_is_free(d, b)) {
+            t->base[b] = -2;
+            continue;
+        }
+        int p = j >= 0 ? m->joints[j].parent : -1;
+        int in_tree = p >= 0 && sim_is_free(d, p);
+        t->base[b] = in_tree ? t->base[p] : p; /* -1: a free-floating tree */
+        int prev = in_tree ? t->last_dof[p] : -1;
+        int count = j < 0 ? 6 : joint_mobilities(&m->joints[j]);
+        if (j >= 0 && count > 0 && joint_has_tree_damping(&m->joints[j])) t->joint_dof[j] = k;
+        for (int i = 0; i < count; i++, k++) {
+            t->dof_parent[k] = prev;
+            t->dof_joint[k] = j;
+            t->dof_rot[k] = i < 3 && (j < 0 ? 0 : m->joints[j].kind != OCC_JOINTKIND_PRISMATIC);
+            if (j < 0) t->dof_rot[k] = i >= 3; /* free root: translations first, then rotations */
+            t->dof_axis[k] = (unsigned char)(i % 3);
+            prev = k;
+        }
+        t->last_dof[b] = prev;
+    }
+    t->n_dof = n;
+    /* each DOF's ancestors as one list (nearest first): the factorisation's loops run over
+     * independent indices instead of chasing parents */
+    int total = 0;
+    for (k = 0; k < n; k++) {
+        t->anc_first[k] = total;
+        for (int i = t->dof_parent[k]; i >= 0; i = t->dof_parent[i]) total++;
+    }
+    t->anc_first[n] = total;
+    t->anc = malloc(sizeof(int) * (total ? (size_t)total : 1));
+    t->Lp = malloc(sizeof(double) * (total ? (size_t)total : 1));
+    if (!t->anc || !t->Lp) return sim_fail(d, "out of memory");
+    for (k = 0; k < n; k++) {
+        int *a = t->anc + t->anc_first[k];
+        for (int i = t->dof_parent[k]; i >= 0; i = t->dof_parent[i]) *a++ = i;
+    }
+    /* mass and inertia about the COM in body axes, as ODE holds them */
+    for (int b = 0; b < nb; b++) {
+        dMass ms;
+        dBodyGetMass(d->body[b], &ms);
+        t->body_inertia[10 * b] = ms.mass;
+        for (int i = 0; i < 3; i++)
+            for (int c = 0; c < 3; c++) t->body_inertia[10 * b + 1 + 3 * i + c] = ms.I[4 * i + c];
+    }
+    t->dirty = 0;
+    return 0;
+}
+
+/* Every body's pose at the end of the step to first order (c + h v, R + h [w] R): the joint
+ * axes and inertias of the end of the step carry the velocity-product terms of the projection. */
+static void predict_poses(occ_data *d, double h)
+{
+    const occ_model *m = d->model;
+    damping_tree *t = &d->dt;
+    for (int b = 0; b < m->n_bodies; b++) {
+        dBodyID id = d->body[b];
+        double *c = t->pose + 12 * b, *R = c + 3, R0[9], W[9], WR[9];
+        const dReal *x = dBodyGetPosition(id), *v = dBodyGetLinearVel(id), *w = dBodyGetAngularVel(id);
+        for (int i = 0; i < 3; i++) c[i] = x[i] + h * v[i];
+        get_rotation(id, R0);
+        W[0] = 0, W[1] = -w[2], W[2] = w[1];
+        W[3] = w[2], W[4] = 0, W[5] = -w[0];
+        W[6] = -w[1], W[7] = w[0], W[8] = 0;
+        occ_mat_mul(W, R0, WR);
+        for (int i = 0; i < 9; i++) R[i] = R0[i] + h * WR[i];
+    }
+}
+
+/* Link frame origin of body b at its predicted pose. */
+static void predicted_origin(const occ_data *d, int b, double p[3])
+{
+    const double *c = d->dt.pose + 12 * b;
+    double off[3];
+    occ_mat_vec(c + 3, d->model->bodies[b].com, off);
+    for (int i = 0; i < 3; i++) p[i] = c[i] - off[i];
+}
+
+/* Motion vectors of every DOF at the predicted poses: (axis, velocity of O) in the world. */
+static void motion_vectors(occ_data *d, const double O[3])
+{
+    const occ_model *m = d->model;
+    damping_tree *t = &d->dt;
+    double RJ[9], p[3];
+    for (int k = 0; k < t->n_dof; k++) {
+        int j = t->dof_joint[k];
+        double *s = t->s + 6 * k, a[3];
+        if (j < 0) {
+            /* free root: world axes, rotations about its COM */
+            for (int i = 0; i < 3; i++) a[i] = i == t->dof_axis[k], p[i] = t->pose[12 * m->root + i];
+        } else {
+            const occ_joint *jt = &m->joints[j];
+            if (k == 0 || t->dof_joint[k - 1] != j) {
+                /* once per joint: its frame and centre (the child origin) */
+                occ_mat_mul(t->pose + 12 * jt->parent + 3, jt->origin_rot, RJ);
+                predicted_origin(d, jt->child, p);
+            }
+            if (jt->n_dof == 1) {
+                occ_mat_vec(RJ, jt->axis, a);
+            } else {
+                for (int i = 0; i < 3; i++) a[i] = RJ[3 * i + t->dof_axis[k]];
+            }
+        }
+        if (t->dof_rot[k]) {
+            double r[3];
+            for (int i = 0; i < 3; i++) r[i] = p[i] - O[i];
+            s[0] = a[0], s[1] = a[1], s[2] = a[2];
+            occ_cross(r, a, s + 3);
+        } else {
+            s[0] = s[1] = s[2] = 0;
+            s[3] = a[0], s[4] = a[1], s[5] = a[2];
+        }
+    }
+}
+
+/* Mass, first moment and inertia tensor about O (13 numbers) of body b with COM c and axes R. */
+static void body_inertia_about(const damping_tree *t, int b, const double c[3], const double R[9],
+                               const double O[3], double ci[13], double Iw[9])
+{
+    const double *Ib = t->body_inertia + 10 * b + 1;
+    double RI[9], r[3], rr = 0, mass = t->body_inertia[10 * b];
+    occ_mat_mul(R, Ib, RI);
+    occ_mat_mult(RI, R, Iw);
+    for (int i = 0; i < 3; i++) r[i] = c[i] - O[i], rr += r[i] * r[i];
+    ci[0] = mass;
+    for (int i = 0; i < 3; i++) ci[1 + i] = mass * r[i];
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++) ci[4 + 3 * i + k] = Iw[3 * i + k] + mass * ((i == k) * rr - r[i] * r[k]);
+}
+
+static void inertia_times(const double *ci, const double *s, double F[6]);
+
+/* Per body about O, summed over subtrees: the composite inertia at the predicted poses, and
+ * W = momentum now + h * applied wrench (gravity included) - momentum at the end of the step
+ * of the body moving rigidly with its base (the base's motion is prescribed). Then
+ * S^T W = M x at the end of the step, the velocity-product terms to O(h^2). */
+static void subtree_sums(occ_data *d, const double O[3], double h)
+{
+    const occ_model *m = d->model;
+    damping_tree *t = &d->dt;
+    const double *g = d->def.gravity;
+    for (int b = 0; b < m->n_bodies; b++) {
+        if (t->base[b] == -2) continue;
+        double *ci = t->inert + 13 * b, *W = t->W + 6 * b, ci_now[13], Iw[9];
+        dBodyID id = d->body[b];
+        double R[9];
+        get_rotation(id, R);
+        const dReal *x = dBodyGetPosition(id), *v = dBodyGetLinearVel(id), *w = dBodyGetAngularVel(id);
+        body_inertia_about(t, b, x, R, O, ci_now, Iw);
+        double mass = ci_now[0], r[3] = {ci_now[1] / mass, ci_now[2] / mass, ci_now[3] / mass};
+        const dReal *f = dBodyGetForce(id), *tq = dBodyGetTorque(id);
+        double P[3], L[3], F[3], rP[3], rF[3];
+        int gmode = dBodyGetGravityMode(id);
+        for (int i = 0; i < 3; i++) P[i] = mass * v[i], F[i] = f[i] + (gmode ? mass * g[i] : 0);
+        occ_mat_vec(Iw, w, L);
+        occ_cross(r, P, rP);
+        occ_cross(r, F, rF);
+        for (int i = 0; i < 3; i++) {
+            W[i] = L[i] + rP[i] + h * (tq[i] + rF[i]);
+            W[3 + i] = P[i] + h * F[i];
+        }
+        body_inertia_about(t, b, t->pose + 12 * b, t->pose + 12 * b + 3, O, ci, Iw);
+        int base = t->base[b];
+        if (base >= 0) {
+            /* the base's twist about O: (w, v of the base point at O) */
+            const dReal *xb = dBodyGetPosition(d->body[base]);
+            const dReal *vb = dBodyGetLinearVel(d->body[base]), *wb = dBodyGetAngularVel(d->body[base]);
+            double V[6], rb[3], wr[3], Hb[6];
+            for (int i = 0; i < 3; i++) rb[i] = O[i] - xb[i];
+            occ_cross(wb, rb, wr);
+            for (int i = 0; i < 3; i++) V[i] = wb[i], V[3 + i] = vb[i] + wr[i];
+            inertia_times(ci, V, Hb);
+            for (int i = 0; i < 6; i++) W[i] -= Hb[i];
+        }
+    }
+    /* children before parents: add each body's sums to its parent in the same tree */
+    for (int b = m->n_bodies - 1; b >= 0; b--) {
+        int j = m->bodies[b].parent_joint;
+        if (t->base[b] == -2 || j < 0) continue;
+        int p = m->joints[j].parent;
+        if (t->base[p] == -2) continue;
+        for (int i = 0; i < 13; i++) t->inert[13 * p + i] += t->inert[13 * b + i];
+        for (int i = 0; i < 6; i++) t->W[6 * p + i] += t->W[6 * b + i];
+    }
+}
+
+static double pair(const double *s, const double *F)
+{
+    return s[0] * F[0] + s[1] * F[1] + s[2] * F[2] + s[3] * F[3] + s[4] * F[4] + s[5] * F[5];
+}
+
+/* Spatial momentum (angular about O, linear) of composite inertia ci moving with twist s. */
+static void inertia_times(const double *ci, const double *s, double F[6])
+{
+    double m = ci[0], hv[3], hw[3];
+    const double *hm = ci + 1, *J = ci + 4, *w = s, *v = s + 3;
+    occ_cross(hm, v, hv);
+    occ_cross(hm, w, hw);
+    for (int i = 0; i < 3; i++) {
+        F[i] = J[3 * i] * w[0] + J[3 * i + 1] * w[1] + J[3 * i + 2] * w[2] + hv[i];
+        F[3 + i] = m * v[i] - hw[i];
+    }
+}
+
+/* The body whose subtree a DOF moves. */
+static int dof_body(const occ_data *d, int k)
+{
+    int j = d->dt.dof_joint[k];
+    return j < 0 ? d->model->root : d->model->joints[j].child;
+}
+
+/* M + h D by the composite-rigid-body method, packed per DOF along its ancestors (row k:
+ * Lp[anc_first[k] + q] is the entry at ancestor anc[anc_first[k] + q]; diag[k] the diagonal),
+ * then factorised in place as L^T D L; returns 0 when a pivot is not positive. */
+static int assemble_and_factorise(occ_data *d, double h)
+{
+    damping_tree *t = &d->dt;
+    int n = t->n_dof;
+    double *Lp = t->Lp, *diag = t->diag;
+    for (int k = 0; k < n; k++) {
+        double F[6];
+        inertia_times(t->inert + 13 * dof_body(d, k), t->s + 6 * k, F);
+        diag[k] = pair(t->s + 6 * k, F) + h * t->D[k];
+        for (int q = t->anc_first[k]; q < t->anc_first[k + 1]; q++) Lp[q] = pair(t->s + 6 * t->anc[q], F);
+    }
+    /* the ancestors of the p-th ancestor i of k are the tail of k's list after p: row i's
+     * entries line up with row k's, and the update is one contiguous loop */
+    for (int k = n - 1; k >= 0; k--) {
+        double hkk = diag[k];
+        if (!(hkk > 0)) return 0;
+        double inv = 1 / hkk;
+        double *restrict Rk = Lp + t->anc_first[k];
+        const int *A = t->anc + t->anc_first[k];
+        int len = t->anc_first[k + 1] - t->anc_first[k];
+        for (int p = 0; p < len; p++) {
+            int i = A[p];
+            double a = Rk[p] * inv;
+            double *restrict Ri = Lp + t->anc_first[i] - (p + 1);
+            diag[i] -= a * Rk[p];
+            for (int q = p + 1; q < len; q++) Ri[q] -= a * Rk[q];
+            Rk[p] = a;
+        }
+    }
+    return 1;
+}
+
+/* x = (L^T D L)^-1 x in place. */
+static void solve(damping_tree *t)
+{
+    int n = t->n_dof;
+    const double *Lp = t->Lp;
+    const int *A = t->anc;
+    double *x = t->x;
+    for (int k = n - 1; k >= 0; k--)
+        for (int q = t->anc_first[k]; q < t->anc_first[k + 1]; q++) x[A[q]] -= Lp[q] * x[k];
+    for (int k = 0; k < n; k++) {
+        double sum = x[k] / t->diag[k];
+        for (int q = t->anc_first[k]; q < t->anc_first[k + 1]; q++) sum -= Lp[q] * x[A[q]];
+        x[k] = sum;
+    }
+}
+
+int sim_damping_apply(occ_data *d, double h)
+{
+    const occ_model *m = d->model;
+    damping_tree *t = &d->dt;
+    int n = t->n_dof, any = 0;
+    for (int k = 0; k < n; k++) any |= t->D[k] > 0;
+    t->applied = any;
+    if (!any) return 0;
+    double *O = t->O;
+    vec_copy(O, dBodyGetPosition(d->body[dof_body(d, 0)]));
+    predict_poses(d, h);
+    motion_vectors(d, O);
+    subtree_sums(d, O, h);
+    if (!assemble_and_factorise(d, h)) return sim_fail(d, "t = %.6f s: joint-space damping: singular inertia", d->time);
+    for (int k = 0; k < n; k++) t->x[k] = pair(t->s + 6 * k, t->W + 6 * dof_body(d, k));
+    solve(t);
+    memcpy(t->x_pred, t->x, sizeof(double) * (size_t)n);
+    for (int k = 0; k < n; k++) {
+        if (!(t->D[k] > 0)) continue;
+        const occ_joint *jt = &m->joints[t->dof_joint[k]];
+        const double *s = t->s + 6 * k;
+        double f = -t->D[k] * t->x[k];
+        dBodyID c = d->body[jt->child], p = d->body[jt->parent];
+        int parent_free = t->base[jt->parent] != -2;
+        if (t->dof_rot[k]) {
+            dBodyAddTorque(c, f * s[0], f * s[1], f * s[2]);
+            if (parent_free) dBodyAddTorque(p, -f * s[0], -f * s[1], -f * s[2]);
+        } else {
+            /* both at one point: an internal pair, no couple */
+            const dReal *x = dBodyGetPosition(c);
+            dBodyAddForce(c, f * s[3], f * s[4], f * s[5]);
+            if (parent_free) dBodyAddForceAtPos(p, -f * s[3], -f * s[4], -f * s[5], x[0], x[1], x[2]);
+        }
+    }
+    return 0;
+}
+
+/* Joint velocity of DOF k now (after the step), along its motion vector. */
+static double joint_rate(const occ_data *d, int k)
+{
+    const damping_tree *t = &d->dt;
+    const occ_joint *jt = &d->model->joints[t->dof_joint[k]];
+    const double *s = t->s + 6 * k;
+    dBodyID c = d->body[jt->child], p = d->body[jt->parent];
+    if (t->dof_rot[k]) {
+        const dReal *wc = dBodyGetAngularVel(c), *wp = dBodyGetAngularVel(p);
+        return s[0] * (wc[0] - wp[0]) + s[1] * (wc[1] - wp[1]) + s[2] * (wc[2] - wp[2]);
+    }
+    double o[3];
+    dVector3 vc, vp;
+    predicted_origin(d, jt->child, o);
+    dBodyGetPointVel(c, o[0], o[1], o[2], vc);
+    dBodyGetPointVel(p, o[0], o[1], o[2], vp);
+    return s[3] * (vc[0] - vp[0]) + s[4] * (vc[1] - vp[1]) + s[5] * (vc[2] - vp[2]);
+}
+
+void sim_damping_correct(occ_data *d, double h)
+{
+    const occ_model *m = d->model;
+    damping_tree *t = &d->dt;
+    int n = t->n_dof;
+    if (!t->applied) return;
+    /* the damping used the predicted rate x; forces the prediction left out (constraint
+     * stabilisation, gyroscopic terms) moved the joints to u instead. Implicit Euler would
+     * have given u - (M + h D)^-1 h D (u - x): correct the velocities, and the positions by
+     * h times that change, as if the step had been taken with it */
+    for (int k = 0; k < n; k++) t->x[k] = t->D[k] > 0 ? -h * t->D[k] * (joint_rate(d, k) - t->x_pred[k]) : 0;
+    solve(t);
+    for (int b = 0; b < m->n_bodies; b++) {
+        double *V = t->W + 6 * b; /* reused: the body's twist change about O */
+        if (t->base[b] == -2) continue;
+        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
+        for (int i = 0; i < 6; i++) V[i] = p >= 0 && t->base[p] != -2 ? t->W[6 * p + i] : 0;
+        for (int k = t->last_dof[b]; k >= 0 && dof_body(d, k) == b; k = t->dof_parent[k])
+            for (int i = 0; i < 6; i++) V[i] += t->s[6 * k + i] * t->x[k];
+        dBodyID id = d->body[b];
+        const dReal *x = dBodyGetPosition(id), *v = dBodyGetLinearVel(id), *w = dBodyGetAngularVel(id);
+        const dReal *q = dBodyGetQuaternion(id);
+        double r[3], wr[3], dv[3];
+        for (int i = 0; i < 3; i++) r[i] = x[i] - t->O[i];
+        occ_cross(V, r, wr);
+        for (int i = 0; i < 3; i++) dv[i] = V[3 + i] + wr[i];
+        dBodySetLinearVel(id, v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]);
+        dBodySetAngularVel(id, w[0] + V[0], w[1] + V[1], w[2] + V[2]);
+        dBodySetPosition(id, x[0] + h * dv[0], x[1] + h * dv[1], x[2] + h * dv[2]);
+        /* q += h/2 (0, dw) q, renormalised by ODE */
+        const double *dw = V;
+        dQuaternion qn = {q[0] - 0.5 * h * (dw[0] * q[1] + dw[1] * q[2] + dw[2] * q[3]),
+                          q[1] + 0.5 * h * (dw[0] * q[0] + dw[1] * q[3] - dw[2] * q[2]),
+                          q[2] + 0.5 * h * (dw[1] * q[0] + dw[2] * q[1] - dw[0] * q[3]),
+                          q[3] + 0.5 * h * (dw[2] * q[0] + dw[0] * q[2] - dw[1] * q[1])};
+        dBodySetQuaternion(id, qn);
+    }
+}
