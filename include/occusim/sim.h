@@ -40,8 +40,14 @@ typedef struct occ_sim_def {
     int profile;              /* 1: accumulate wall time per phase of the step (occ_data_profile) */
     int muscles_off;          /* 1: the model's muscles apply no force (a ligamentous neck) */
     int ode_damping_rows;     /* 0 (default): joint damping implicit in joint space (tree inertia,
-                                 docs/architecture.md); 1: as ODE constraint rows (slower: ODE's
-                                 dense step grows with the cube of its rows) */
+                                 docs/architecture.md) where it is stiff, explicit elsewhere; 1: as
+                                 ODE constraint rows (slower: ODE's dense step grows with the cube
+                                 of its rows) */
+    double explicit_damping_limit; /* h c / I at or below which a joint's damping is explicit,
+                                      with c including h times the law's largest tangent stiffness
+                                      (its range ends); default 0.5: explicit Euler's decay factor
+                                      1 - h c / I stays >= 0.5 (no step-rate sign flip, stability
+                                      limit 2); 0: every damped joint implicit */
 } occ_sim_def;
 
 occ_sim_def occ_sim_def_default(void);

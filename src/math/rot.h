@@ -3,12 +3,66 @@
 #ifndef OCC_ROT_H
 #define OCC_ROT_H
 
+#include <string.h>
+
 void occ_mat_identity(double R[9]);
-void occ_mat_mul(const double A[9], const double B[9], double C[9]);     /* C = A B */
-void occ_mat_tmul(const double A[9], const double B[9], double C[9]);    /* C = A^T B */
-void occ_mat_mult(const double A[9], const double B[9], double C[9]);    /* C = A B^T */
-void occ_mat_vec(const double R[9], const double v[3], double out[3]);   /* R v */
-void occ_mat_tvec(const double R[9], const double v[3], double out[3]);  /* R^T v */
+
+/* The small products C = A B, A^T B, A B^T, R v, R^T v, a x b, a . b (the output may alias an
+ * input), inline: they sit in every inner loop of the step. */
+static inline void occ_mat_mul(const double A[9], const double B[9], double C[9])
+{
+    double T[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            T[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j] + A[3 * i + 2] * B[6 + j];
+    memcpy(C, T, sizeof T);
+}
+
+static inline void occ_mat_tmul(const double A[9], const double B[9], double C[9])
+{
+    double T[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            T[3 * i + j] = A[i] * B[j] + A[3 + i] * B[3 + j] + A[6 + i] * B[6 + j];
+    memcpy(C, T, sizeof T);
+}
+
+static inline void occ_mat_mult(const double A[9], const double B[9], double C[9])
+{
+    double T[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            T[3 * i + j] = A[3 * i] * B[3 * j] + A[3 * i + 1] * B[3 * j + 1] + A[3 * i + 2] * B[3 * j + 2];
+    memcpy(C, T, sizeof T);
+}
+
+static inline void occ_mat_vec(const double R[9], const double v[3], double out[3])
+{
+    double t[3];
+    for (int i = 0; i < 3; i++)
+        t[i] = R[3 * i] * v[0] + R[3 * i + 1] * v[1] + R[3 * i + 2] * v[2];
+    memcpy(out, t, sizeof t);
+}
+
+static inline void occ_mat_tvec(const double R[9], const double v[3], double out[3])
+{
+    double t[3];
+    for (int i = 0; i < 3; i++)
+        t[i] = R[i] * v[0] + R[3 + i] * v[1] + R[6 + i] * v[2];
+    memcpy(out, t, sizeof t);
+}
+
+static inline void occ_cross(const double a[3], const double b[3], double out[3])
+{
+    double t[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    memcpy(out, t, sizeof t);
+}
+
+static inline double occ_dot(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
 void occ_mat_axis_angle(const double axis[3], double angle, double R[9]); /* unit axis */
 void occ_mat_from_rpy(const double rpy[3], double R[9]);  /* URDF: Rz(yaw) Ry(pitch) Rx(roll) */
 
@@ -33,7 +87,5 @@ int occ_solve3(const double A[9], const double b[3], double x[3]);
 /* Rotation vector (axis * angle) of R, angle in [0, pi]. */
 void occ_mat_to_rotvec(const double R[9], double v[3]);
 
-void occ_cross(const double a[3], const double b[3], double out[3]);
-double occ_dot(const double a[3], const double b[3]);
 
 #endif

@@ -34,6 +34,10 @@ static int joint_has_tree_damping(const occ_joint *jt)
 void sim_damping_free(damping_tree *t)
 {
     free(t->joint_dof);
+    free(t->joint_explicit);
+    free(t->cluster);
+    free(t->up);
+    free(t->dof_body);
     free(t->dof_parent);
     free(t->dof_joint);
     free(t->dof_rot);
@@ -60,6 +64,73 @@ void sim_damping_free(damping_tree *t)
 /* DOFs of joint j: its coordinates as tree mobilities (a 6-DOF joint: 3 rotations, 3 translations). */
 static int joint_mobilities(const occ_joint *jt) { return jt->kind == OCC_JOINTKIND_FIXED ? 0 : jt->n_dof; }
 
+/* Largest tangent stiffness of a law over its curve (sampled finely), infinite when a
+ * range stiffening makes it unbounded. */
+static double law_max_stiffness(const occ_passive_law *law)
+{
+    if (law->has_range && law->stiffening > 0) return INFINITY;
+    if (law->n_points == 0) return fabs(law->stiffness);
+    double kmax = 0, k;
+    for (int i = 0; i + 1 < law->n_points; i++)
+        for (int s = 0; s <= 16; s++) {
+            double u = law->x[i] + (law->x[i + 1] - law->x[i]) * s / 16.0;
+            occ_passive_moment(law, law->neutral + u, 0, &k);
+            kmax = fmax(kmax, fabs(k));
+            occ_passive_moment(law, law->neutral - u, 0, &k);
+            kmax = fmax(kmax, fabs(k));
+        }
+    return kmax;
+}
+
+/* Moment of inertia of body b about the axis a through the point p (world, current pose). */
+static double inertia_about(const occ_data *d, int b, const double p[3], const double a[3])
+{
+    dMass ms;
+    dBodyGetMass(d->body[b], &ms);
+    double R[9], Ib[9], RI[9], I[9], Ia[3], r[3], ra = 0, rr = 0;
+    get_rotation(d->body[b], R);
+    for (int i = 0; i < 3; i++)
+        for (int c = 0; c < 3; c++) Ib[3 * i + c] = ms.I[4 * i + c];
+    occ_mat_mul(R, Ib, RI);
+    occ_mat_mult(RI, R, I);
+    occ_mat_vec(I, a, Ia);
+    const dReal *x = dBodyGetPosition(d->body[b]);
+    for (int i = 0; i < 3; i++) r[i] = x[i] - p[i], ra += r[i] * a[i], rr += r[i] * r[i];
+    return occ_dot(a, Ia) + ms.mass * (rr - ra * ra);
+}
+
+/* A joint whose explicit damping would be inaccurate or unstable: h c / I above
+ * def.explicit_damping_limit on an axis, with c its damping plus h times its largest tangent
+ * stiffness (the implicit-stiffness term) plus the settling damping, and 1/I = 1/I_child +
+ * 1/I_parent about the axis (translations: masses). */
+static int joint_is_stiff(const occ_data *d, int j)
+{
+    const occ_joint *jt = &d->model->joints[j];
+    const double h = d->def.step;
+    if (!joint_has_tree_damping(jt) || jt->n_laws == 0) return 0;
+    double pp[3], Rp[9], RJ[9], pc[3], Rc[9];
+    link_pose(d, jt->parent, pp, Rp);
+    occ_mat_mul(Rp, jt->origin_rot, RJ);
+    link_pose(d, jt->child, pc, Rc);
+    for (int l = 0; l < jt->n_laws; l++) {
+        const occ_passive_law *law = &jt->laws[l];
+        if (jt->n_dof == 6 && law->dof >= 3) continue; /* bushing translations stay explicit */
+        double c = law->damping + d->extra_damping + (d->def.implicit_stiffness ? h * law_max_stiffness(law) : 0);
+        double a[3], inv = 0;
+        if (jt->n_dof == 1) occ_mat_vec(RJ, jt->axis, a);
+        else for (int i = 0; i < 3; i++) a[i] = RJ[3 * i + law->dof];
+        int ends[2] = {jt->child, jt->parent};
+        for (int e = 0; e < 2; e++) {
+            if (!sim_is_free(d, ends[e])) continue;
+            dMass ms;
+            dBodyGetMass(d->body[ends[e]], &ms);
+            inv += jt->kind == OCC_JOINTKIND_PRISMATIC ? 1 / ms.mass : 1 / inertia_about(d, ends[e], pc, a);
+        }
+        if (!(h * c * inv <= d->def.explicit_damping_limit)) return 1;
+    }
+    return 0;
+}
+
 int sim_damping_layout(occ_data *d)
 {
     const occ_model *m = d->model;
@@ -71,16 +142,67 @@ int sim_damping_layout(occ_data *d)
         if (j >= 0 && m->joints[j].parent >= b)
             return sim_fail(d, "joint-space damping: body '%s' comes before its parent", m->bodies[b].name);
     }
+    size_t nbb = nb ? (size_t)nb : 1;
+    t->joint_dof = malloc(sizeof(int) * (nj ? nj : 1));
+    t->joint_explicit = calloc(nj ? nj : 1, 1);
+    t->base = malloc(sizeof(int) * nbb);
+    t->last_dof = malloc(sizeof(int) * nbb);
+    t->cluster = malloc(sizeof(int) * nbb);
+    t->up = malloc(sizeof(int) * nbb);
+    unsigned char *root = calloc(nbb, 1), *stiff = calloc(nj ? nj : 1, 1);
+    if (!t->joint_dof || !t->joint_explicit || !t->base || !t->last_dof || !t->cluster || !t->up || !root || !stiff) {
+        free(root);
+        free(stiff);
+        return sim_fail(d, "out of memory");
+    }
+    /* stiff joints join trees; the others' damping is explicit. A tree hangs from the rigid
+     * cluster (bodies joined by fixed joints) of its first stiff joint's parent: a free cluster
+     * is the tree's root with 6 DOFs, a kinematic parent its prescribed base */
+    for (int j = 0; j < nj; j++) {
+        const occ_joint *jt = &m->joints[j];
+        t->joint_dof[j] = -1;
+        if (!sim_is_free(d, jt->child)) continue;
+        stiff[j] = (unsigned char)joint_is_stiff(d, j);
+        t->joint_explicit[j] = (unsigned char)(!stiff[j] && joint_has_tree_damping(jt));
+    }
+    for (int b = 0; b < nb; b++) {
+        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
+        t->cluster[b] = j >= 0 && m->joints[j].kind == OCC_JOINTKIND_FIXED && sim_is_free(d, p) ? t->cluster[p] : b;
+    }
+    for (int j = 0; j < nj; j++)
+        if (stiff[j] && sim_is_free(d, m->joints[j].parent)) root[t->cluster[m->joints[j].parent]] = 1;
+    /* members in body order (parents first), so that every DOF's parent has a smaller index:
+     * through a stiff joint, as a tree's free root, or fixed to a member */
+    enum { NONE, ROOT, STIFF, FIXED };
+    unsigned char *kind = calloc(nbb, 1);
+    if (!kind) {
+        free(root);
+        free(stiff);
+        return sim_fail(d, "out of memory");
+    }
     int n = 0;
     for (int b = 0; b < nb; b++) {
-        int j = m->bodies[b].parent_joint;
+        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
+        t->base[b] = -2;
         if (!sim_is_free(d, b)) continue;
-        n += j < 0 ? 6 : joint_mobilities(&m->joints[j]);
+        if (j >= 0 && stiff[j]) {
+            kind[b] = STIFF;
+            n += joint_mobilities(&m->joints[j]);
+            t->base[b] = t->base[p] == -2 ? p : t->base[p]; /* a parent outside is kinematic */
+        } else if (root[b]) {
+            kind[b] = ROOT;
+            n += 6;
+            t->base[b] = -1;
+        } else if (j >= 0 && m->joints[j].kind == OCC_JOINTKIND_FIXED && t->base[p] != -2) {
+            kind[b] = FIXED;
+            t->base[b] = t->base[p];
+        }
     }
+    free(root);
     size_t nn = n ? (size_t)n : 1;
-    t->joint_dof = malloc(sizeof(int) * (nj ? nj : 1));
     t->dof_parent = malloc(sizeof(int) * nn);
     t->dof_joint = malloc(sizeof(int) * nn);
+    t->dof_body = malloc(sizeof(int) * nn);
     t->dof_rot = malloc(nn);
     t->dof_axis = malloc(nn);
     t->D = calloc(nn, sizeof(double));
@@ -89,41 +211,38 @@ int sim_damping_layout(occ_data *d)
     t->x = malloc(sizeof(double) * nn);
     t->x_pred = malloc(sizeof(double) * nn);
     t->anc_first = malloc(sizeof(int) * (nn + 1));
-    t->body_inertia = malloc(sizeof(double) * 10 * nb);
-    t->pose = malloc(sizeof(double) * 12 * nb);
-    t->base = malloc(sizeof(int) * nb);
-    t->last_dof = malloc(sizeof(int) * nb);
-    t->inert = malloc(sizeof(double) * 13 * nb);
-    t->W = malloc(sizeof(double) * 6 * nb);
-    if (!t->joint_dof || !t->dof_parent || !t->dof_joint || !t->dof_rot || !t->dof_axis || !t->D || !t->s ||
-        !t->diag || !t->x || !t->x_pred || !t->anc_first || !t->body_inertia || !t->pose || !t->base || !t->last_dof || !t->inert || !t->W)
+    t->body_inertia = malloc(sizeof(double) * 10 * nbb);
+    t->pose = malloc(sizeof(double) * 12 * nbb);
+    t->inert = malloc(sizeof(double) * 13 * nbb);
+    t->W = malloc(sizeof(double) * 6 * nbb);
+    if (!t->dof_parent || !t->dof_joint || !t->dof_body || !t->dof_rot || !t->dof_axis || !t->D || !t->s ||
+        !t->diag || !t->x || !t->x_pred || !t->anc_first || !t->body_inertia || !t->pose || !t->inert || !t->W) {
+        free(kind);
+        free(stiff);
         return sim_fail(d, "out of memory");
-    for (int j = 0; j < nj; j++) t->joint_dof[j] = -1;
-    /* DOFs in body order (parents first), so that every DOF's parent has a smaller index */
+    }
     int k = 0;
     for (int b = 0; b < nb; b++) {
-        int j = m->bodies[b].parent_joint;
+        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
         t->last_dof[b] = -1;
-        if (!sim_is_free(d, b)) {
-            t->base[b] = -2;
-            continue;
-        }
-        int p = j >= 0 ? m->joints[j].parent : -1;
-        int in_tree = p >= 0 && sim_is_free(d, p);
-        t->base[b] = in_tree ? t->base[p] : p; /* -1: a free-floating tree */
-        int prev = in_tree ? t->last_dof[p] : -1;
-        int count = j < 0 ? 6 : joint_mobilities(&m->joints[j]);
-        if (j >= 0 && count > 0 && joint_has_tree_damping(&m->joints[j])) t->joint_dof[j] = k;
+        t->up[b] = kind[b] != NONE && kind[b] != ROOT && p >= 0 && kind[p] != NONE ? p : -1;
+        if (kind[b] == NONE) continue;
+        int prev = t->up[b] >= 0 ? t->last_dof[p] : -1;
+        int count = kind[b] == ROOT ? 6 : kind[b] == STIFF ? joint_mobilities(&m->joints[j]) : 0;
+        if (kind[b] == STIFF && count > 0) t->joint_dof[j] = k;
         for (int i = 0; i < count; i++, k++) {
             t->dof_parent[k] = prev;
-            t->dof_joint[k] = j;
-            t->dof_rot[k] = i < 3 && (j < 0 ? 0 : m->joints[j].kind != OCC_JOINTKIND_PRISMATIC);
-            if (j < 0) t->dof_rot[k] = i >= 3; /* free root: translations first, then rotations */
+            t->dof_joint[k] = kind[b] == ROOT ? -1 : j;
+            t->dof_body[k] = b;
+            /* a free root: translations first, then rotations about its COM */
+            t->dof_rot[k] = kind[b] == ROOT ? i >= 3 : i < 3 && m->joints[j].kind != OCC_JOINTKIND_PRISMATIC;
             t->dof_axis[k] = (unsigned char)(i % 3);
             prev = k;
         }
         t->last_dof[b] = prev;
     }
+    free(kind);
+    free(stiff);
     t->n_dof = n;
     /* each DOF's ancestors as one list (nearest first): the factorisation's loops run over
      * independent indices instead of chasing parents */
@@ -192,7 +311,7 @@ static void motion_vectors(occ_data *d, const double O[3])
         double *s = t->s + 6 * k, a[3];
         if (j < 0) {
             /* free root: world axes, rotations about its COM */
-            for (int i = 0; i < 3; i++) a[i] = i == t->dof_axis[k], p[i] = t->pose[12 * m->root + i];
+            for (int i = 0; i < 3; i++) a[i] = i == t->dof_axis[k], p[i] = t->pose[12 * t->dof_body[k] + i];
         } else {
             const occ_joint *jt = &m->joints[j];
             if (k == 0 || t->dof_joint[k - 1] != j) {
@@ -280,10 +399,8 @@ static void subtree_sums(occ_data *d, const double O[3], double h)
     }
     /* children before parents: add each body's sums to its parent in the same tree */
     for (int b = m->n_bodies - 1; b >= 0; b--) {
-        int j = m->bodies[b].parent_joint;
-        if (t->base[b] == -2 || j < 0) continue;
-        int p = m->joints[j].parent;
-        if (t->base[p] == -2) continue;
+        int p = t->up[b];
+        if (p < 0) continue;
         for (int i = 0; i < 13; i++) t->inert[13 * p + i] += t->inert[13 * b + i];
         for (int i = 0; i < 6; i++) t->W[6 * p + i] += t->W[6 * b + i];
     }
@@ -308,11 +425,7 @@ static void inertia_times(const double *ci, const double *s, double F[6])
 }
 
 /* The body whose subtree a DOF moves. */
-static int dof_body(const occ_data *d, int k)
-{
-    int j = d->dt.dof_joint[k];
-    return j < 0 ? d->model->root : d->model->joints[j].child;
-}
+static int dof_body(const occ_data *d, int k) { return d->dt.dof_body[k]; }
 
 /* M + h D by the composite-rigid-body method, packed per DOF along its ancestors (row k:
  * Lp[anc_first[k] + q] is the entry at ancestor anc[anc_first[k] + q]; diag[k] the diagonal),
@@ -388,7 +501,7 @@ int sim_damping_apply(occ_data *d, double h)
         const double *s = t->s + 6 * k;
         double f = -t->D[k] * t->x[k];
         dBodyID c = d->body[jt->child], p = d->body[jt->parent];
-        int parent_free = t->base[jt->parent] != -2;
+        int parent_free = sim_is_free(d, jt->parent);
         if (t->dof_rot[k]) {
             dBodyAddTorque(c, f * s[0], f * s[1], f * s[2]);
             if (parent_free) dBodyAddTorque(p, -f * s[0], -f * s[1], -f * s[2]);
@@ -436,8 +549,8 @@ void sim_damping_correct(occ_data *d, double h)
     for (int b = 0; b < m->n_bodies; b++) {
         double *V = t->W + 6 * b; /* reused: the body's twist change about O */
         if (t->base[b] == -2) continue;
-        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
-        for (int i = 0; i < 6; i++) V[i] = p >= 0 && t->base[p] != -2 ? t->W[6 * p + i] : 0;
+        int p = t->up[b];
+        for (int i = 0; i < 6; i++) V[i] = p >= 0 ? t->W[6 * p + i] : 0;
         for (int k = t->last_dof[b]; k >= 0 && dof_body(d, k) == b; k = t->dof_parent[k])
             for (int i = 0; i < 6; i++) V[i] += t->s[6 * k + i] * t->x[k];
         dBodyID id = d->body[b];

@@ -222,16 +222,20 @@ static void set_damping(occ_data *d, int j, int k, double c)
     }
 }
 
-/* Routes a joint axis's implicit damping: to the joint-space solve when it owns the joint,
- * otherwise to ODE's rows. */
-static void give_damping(occ_data *d, int j, int k, double c)
+/* Routes a joint axis's damping and returns the part to apply explicitly: to the joint-space
+ * solve for stiff joints, explicit for the other joints of free bodies, otherwise (the
+ * ode_damping_rows option, a joint onto a kinematic body) to ODE's rows. */
+static double give_damping(occ_data *d, int j, int k, double c)
 {
-    int first = d->def.ode_damping_rows ? -1 : d->dt.joint_dof[j];
-    if (first >= 0) {
-        d->dt.D[first + k] = c;
-        c = 0;
+    double explicit_c = 0;
+    if (!d->def.ode_damping_rows) {
+        int first = d->dt.joint_dof[j];
+        if (first >= 0) d->dt.D[first + k] = c;
+        if (d->dt.joint_explicit[j]) explicit_c = c;
+        if (first >= 0 || d->dt.joint_explicit[j]) c = 0;
     }
     set_damping(d, j, k, c);
+    return explicit_c;
 }
 
 /* Applies a joint's explicit passive forces and sets its implicit damping rows, from the
@@ -253,21 +257,22 @@ int sim_apply_passive(occ_data *d, int j, double h)
         dJointID id = d->constraint[j];
         /* at a stop ODE would apply a powered motor's full force explicitly: switch it off there */
         int at_stop = jt->has_limit && (q[0] >= jt->upper || q[0] <= jt->lower);
-        give_damping(d, j, 0, at_stop ? 0 : c_impl[0]);
+        double Q = Qel[0] - give_damping(d, j, 0, at_stop ? 0 : c_impl[0]) * qd[0];
         if (jt->kind == OCC_JOINTKIND_PRISMATIC)
-            dJointAddSliderForce(id, -Qel[0]); /* ODE pushes the parent along +axis */
+            dJointAddSliderForce(id, -Q); /* ODE pushes the parent along +axis */
         else
-            dJointAddHingeTorque(id, -Qel[0]);
+            dJointAddHingeTorque(id, -Q);
         return 1;
     }
     /* rotations: tau with E^T tau = Q (power-consistent), in the joint frame, then world */
     double Et[9], tau[3], tw[3];
     transpose3(E, Et);
     if (!occ_solve3(Et, Qel, tau)) return 0;
+    /* damping on the relative angular velocity about the joint-frame axes */
+    for (int k = 0; k < 3; k++) tau[k] -= give_damping(d, j, k, c_impl[k]) * d->jc[j].w_rel[k];
     occ_mat_vec(RJ, tau, tw);
     dBodyAddTorque(c, tw[0], tw[1], tw[2]);
     dBodyAddTorque(p, -tw[0], -tw[1], -tw[2]);
-    for (int k = 0; k < 3; k++) give_damping(d, j, k, c_impl[k]);
     if (jt->n_dof == 6) {
         /* bushing translations: explicit spring and damper at the child origin */
         double F[3], Fw[3], pc[3], Rc[9];

@@ -19,6 +19,7 @@ occ_sim_def occ_sim_def_default(void)
     d.max_speed = 1e3;
     d.max_angular_speed = 1e4;
     d.implicit_stiffness = 1;
+    d.explicit_damping_limit = 0.5;
     return d;
 }
 
@@ -219,6 +220,7 @@ static void apply_loads(occ_data *d, double t)
 int occ_data_set_extra_damping(occ_data *d, double c)
 {
     if (!(c >= 0) || !isfinite(c)) return sim_fail(d, "extra damping must be a finite number >= 0 (got %g)", c);
+    if (c != d->extra_damping) d->dt.dirty = 1; /* it enters which joints are stiff */
     d->extra_damping = c;
     return 0;
 }

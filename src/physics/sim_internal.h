@@ -41,7 +41,11 @@ typedef struct load_entry {
 typedef struct damping_tree {
     int dirty;            /* the layout is rebuilt before the next step (creation, a new drive) */
     int n_dof;
-    int *joint_dof;       /* per joint: its first DOF, -1 when ODE rows keep its damping */
+    int *joint_dof;       /* per joint: its first DOF when it is stiff (damping.c), else -1 */
+    unsigned char *joint_explicit; /* per joint: damping applied explicitly (not stiff) */
+    int *cluster;         /* per body: the top body of its rigid cluster (fixed joints) */
+    int *up;              /* per body: its parent inside the same tree, -1 at a tree's top */
+    int *dof_body;        /* per DOF: the body whose subtree it moves */
     int *dof_parent;      /* per DOF: the next DOF towards its tree's root, -1 at the root */
     int *dof_joint;       /* per DOF: its joint, -1 for a free root body's 6 DOFs */
     unsigned char *dof_rot, *dof_axis; /* rotation (1) or translation; axis 0-2 of the joint frame */

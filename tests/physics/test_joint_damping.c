@@ -1,5 +1,6 @@
 /* test_joint_damping.c - the joint-space implicit damping (src/physics/damping.c):
- * one step of a pure damper is implicit Euler to rounding, with the inertia a tree gives it;
+ * one step of a stiff damper is implicit Euler to rounding, with the inertia a tree gives it,
+ * and of a soft one (h c / I below occ_sim_def.explicit_damping_limit) explicit Euler;
  * internal damping of a free pair conserves angular momentum; a light link between heavy ones
  * (the vertebra case, h c / I = 25) released under gravity or on a base driven by a 10 g
  * pulse agrees with ODE's damping rows (occ_sim_def.ode_damping_rows), and both converge
@@ -53,21 +54,24 @@ static occ_signal *constant(double value)
     return occ_signal_create(&sd, "constant", err, sizeof err);
 }
 
-/* A disc (I = 2e-5 kg m^2 about its COM, on the joint) with damping c = 0.5 N m s/rad on a
- * fixed base, under a constant torque T = 0.1 N m about z: h c / I = 25 at 1 ms, far past the
- * explicit limit of 2. Implicit Euler of I w' = T - c w gives w1 = (I w0 + h T) / (I + h c) at
- * every step; the joint-space solve is that recursion to rounding (relative 1e-12 allows the
- * few operations of the inertia assembly). Returns the worst relative deviation. */
-static double single_damper(const char *joint)
+/* A disc (I = 2e-5 kg m^2 about its COM, on the joint) with damping c on a fixed base, under
+ * a constant torque T = 0.1 N m about z. With c = 0.5 N m s/rad, h c / I = 25 at 1 ms, far past
+ * explicit Euler's limit of 2: the joint is stiff, and implicit Euler of I w' = T - c w gives
+ * w1 = (I w0 + h T) / (I + h c) at every step. With c = 0.002, h c / I = 0.1 is below
+ * explicit_damping_limit (0.5): explicit Euler, w1 = w0 + h (T - c w0) / I. Either recursion
+ * holds to rounding (relative 1e-12 allows the few operations of the inertia assembly).
+ * Returns the worst relative deviation. */
+static double single_damper(const char *joint, double c)
 {
+    int stiff = c > 0.01;
     char text[2048];
     int hinge = strcmp(joint, "continuous") == 0;
     snprintf(text, sizeof text,
              "<robot name='damper' xmlns:occ='https://occusim.org/ns/1'>\n" LINK("base", "1", "1", "1", "1", "0 0 0")
                  LINK("disc", "1", "2e-5", "2e-5", "2e-5", "0 0 0")
              "  <joint name='j' type='%s'><parent link='base'/><child link='disc'/><axis xyz='0 0 1'/>%s"
-             "<occ:passive %s damping='0.5'/></joint>\n</robot>\n",
-             hinge ? "continuous" : "floating", hinge ? "" : "<occ:spherical/>", hinge ? "" : "axis='z'");
+             "<occ:passive %s damping='%g'/></joint>\n</robot>\n",
+             hinge ? "continuous" : "floating", hinge ? "" : "<occ:spherical/>", hinge ? "" : "axis='z'", c);
     occ_model *m = load("damper.urdf", text);
     occ_data *d = m ? create(m, 1e-3, 0, 0, 0) : NULL;
     occ_signal *T = constant(0.1);
@@ -75,16 +79,17 @@ static double single_damper(const char *joint)
     if (!d || !T) return INFINITY;
     occ_load l = {{0}, {0, 0, T}, {0, 0, 0}, 0};
     CHECK(occ_data_add_load(d, 1, &l) == 0);
-    const double I = 2e-5, c = 0.5, h = 1e-3;
+    const double I = 2e-5, h = 1e-3;
     double w = 0, worst = 0, wn[3];
     for (int k = 0; k < 200; k++) {
         CHECK(occ_step(m, d) == 0);
-        w = (I * w + h * 0.1) / (I + h * c);
+        w = stiff ? (I * w + h * 0.1) / (I + h * c) : w + h * (0.1 - c * w) / I;
         angvel(d, 1, wn);
         worst = fmax(worst, fabs(wn[2] - w) / w);
     }
-    /* after 200 steps the disc turns at the steady T / c within (1 + h c / I)^-200 */
-    CHECK(fabs(w - 0.2) < 1e-6);
+    /* after 200 steps the disc turns at the steady T / c within (1 + h c / I)^-200 (stiff) or
+     * (1 - h c / I)^200 = 7e-10 (explicit) */
+    CHECK(fabs(w - 0.1 / c) < 1e-6 * 0.1 / c);
     occ_data_free(d);
     occ_model_free(m);
     occ_signal_free(T);
@@ -190,15 +195,19 @@ enum { N_HIST = 1000 };
 
 int main(void)
 {
-    double e_hinge = single_damper("continuous"), e_ball = single_damper("ball");
+    double e_hinge = single_damper("continuous", 0.5), e_ball = single_damper("ball", 0.5);
+    double e_hinge_x = single_damper("continuous", 0.002), e_ball_x = single_damper("ball", 0.002);
     CHECK(e_hinge < 1e-12);
     CHECK(e_ball < 1e-12);
+    CHECK(e_hinge_x < 1e-12);
+    CHECK(e_ball_x < 1e-12);
     double e_rate, e_mom;
     free_pair(&e_rate, &e_mom);
     CHECK(e_rate < 1e-10);
     CHECK(e_mom < 1e-12);
-    printf("implicit Euler recursion, worst relative error: hinge %.1e, ball %.1e; free pair rate %.1e, "
-           "momentum %.1e\n", e_hinge, e_ball, e_rate, e_mom);
+    printf("implicit Euler recursion, worst relative error: hinge %.1e, ball %.1e; explicit (h c / I = 0.1): "
+           "hinge %.1e, ball %.1e; free pair rate %.1e, momentum %.1e\n",
+           e_hinge, e_ball, e_hinge_x, e_ball_x, e_rate, e_mom);
 
     static double tree1[N_HIST], rows1[N_HIST], tree_q[N_HIST], rows_q[N_HIST], tree_e[N_HIST];
     for (int driven = 0; driven < 2; driven++) {
