@@ -1,7 +1,9 @@
 # Seated occupant (occupant_m50, passive) on the compliant car seat under vertical seat vibration:
 # a multisine floor acceleration, 0.5-20 Hz, 1 m/s^2 r.m.s. (SCIENCE.md 6.7). The occupant first
 # settles into the seat to rest; the seat-to-head and seat-to-pelvis transmissibility follows from
-# the recorded accelerations with occusim tf (docs/results.md, "Car seat").
+# the recorded accelerations with occusim tf (docs/results.md, "Car seat"):
+#   occusim tf DIR --in car_floor.acc.y --out head_cg.acc.y \
+#       --scenario scenarios/car_seat_vertical_vibration.yaml --input car_floor.y
 name: car_seat_vertical_vibration
 description: car seat, vertical multisine 0.5-20 Hz, 1 m/s^2 rms, passive occupant
 model: ../models/occupant_m50.urdf
@@ -9,7 +11,7 @@ seat: ../seats/car_seat.yaml
 gravity: sitting
 muscles: off
 settle: {max: 4 s, min: 0.3 s, speed: 5 mm/s, damping: 1}
-duration: 10
+duration: 20               # one start-up period and one analysed period of the multisine
 step: 1 ms
 posture:
   units: deg

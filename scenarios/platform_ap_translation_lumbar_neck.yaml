@@ -14,8 +14,7 @@
 # pelvis x displacement, 0.2-10 Hz, 30 lines spread log-uniformly on a 10 s period (26
 # distinct lines on the 0.1 Hz grid), 3 mm r.m.s., equal displacement per line (so the
 # acceleration grows as f^2: 0.005 m/s^2 at 0.2 Hz, 3.3 m/s^2 at 10 Hz per line). A
-# position-level multisine is periodic for all t; an integrated acceleration multisine is
-# sampled over one period only (signal.h). 10 s of settling on the still platform (the
+# position-level multisine is periodic for all t (so is an integrated one, signal.h). 10 s of settling on the still platform (the
 # passive arms and the neck take several seconds to come to rest), then three periods; the
 # transfer functions use the third (`occusim tf ... --skip 2`: the second and third agree
 # within 10 % at 0.2 Hz and 2 % above 1 Hz).

@@ -14,7 +14,10 @@
  *    acceleration or velocity is sampled every `sample_dt` and integrated as above.
  * Before the first sample a history holds its first value with zero derivatives; after the
  * last sample a position-level history holds its last value with zero derivatives, and an
- * integrated history continues with zero acceleration (constant final velocity).
+ * integrated history continues with zero acceleration (constant final velocity). An
+ * integrated multisine or noise is sampled over one period and repeats it: its acceleration
+ * (or velocity) stays periodic for all t like the closed form, and its position advances each
+ * period by its value at the end of the first (integration from rest continued).
  *
  * Units: values are converted to SI on reading by the `units` factor (occ_unit_factor), then
  * multiplied by `scale`. Time is in s after conversion by `time_units`.

@@ -18,7 +18,11 @@
  *  - the sampled horizon of an integrated generated signal is [start, start + duration] for
  *    constant, step, ramp and half_sine (so constant and step need duration > 0 then), and
  *    [start, start + period] for multisine and noise; sample_dt is an upper bound, the step
- *    is shortened so that a whole number of steps spans the horizon exactly.
+ *    is shortened so that a whole number of steps spans the horizon exactly. An integrated
+ *    multisine or noise repeats its period after it: the acceleration (or velocity) is
+ *    periodic like the closed form, the velocity of an integrated acceleration too (its lines
+ *    integrate to zero over a period), and the position advances by its value at the end of
+ *    the first period each period, as integrating from rest continues to give.
  *  - ramp and half_sine are "inside" on [start, start + duration): at the end the ramp holds
  *    amplitude with zero slope, the half-sine is 0.
  *  - multisine and noise are periodic for all t: sum of A_k sin(2 pi k t / period + phi_k).
@@ -79,6 +83,9 @@ struct occ_signal {
     double amp, start, dur; /* closed forms; amp includes scale */
     sines s;
     ptable tab;
+    double repeat;      /* integrated multisine / noise: the table spans one period, repeated
+                           after it (its position gains `drift` a period); 0 otherwise */
+    double drift;
 };
 
 /* ---- messages ---- */
@@ -710,6 +717,10 @@ static int table_sample(occ_signal *sig, const occ_signal_def *d, char *msg, siz
         return -1;
     }
     sig->tabulated = 1;
+    if (d->kind == OCC_SIGNAL_MULTISINE || d->kind == OCC_SIGNAL_NOISE) {
+        sig->repeat = span;
+        sig->drift = sig->tab.tail_x - sig->tab.head;
+    }
     return 0;
 }
 
@@ -764,9 +775,11 @@ void occ_signal_eval(const occ_signal *sig, double t, double out[3])
         return;
     }
     t -= sig->offset;
-    if (sig->tabulated)
-        table_eval(&sig->tab, t, out);
-    else
+    double periods = sig->repeat > 0 && t > sig->start + sig->repeat ? floor((t - sig->start) / sig->repeat) : 0;
+    if (sig->tabulated) {
+        table_eval(&sig->tab, t - periods * sig->repeat, out);
+        out[0] += periods * sig->drift;
+    } else
         closed_form_eval(sig, t, out);
 }
 

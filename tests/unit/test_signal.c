@@ -857,8 +857,9 @@ static void test_pulses_integrated(void)
 /* A multisine acceleration sampled over one period (from start) and integrated: at the knots
  * the acceleration is the closed form (1e-12 relative to the bound on the sum); the sampled
  * integral over a whole period of a zero-mean trigonometric polynomial with k_max far below
- * the sample count is exactly 0 (trapezoid rule), so the final velocity is 0 up to rounding
- * of the 20000-term sum (1e-10 against increments of ~1e-4). Same for noise as a velocity. */
+ * the sample count is exactly 0 (trapezoid rule), so the velocity after a period is 0 up to
+ * rounding of the 20000-term sum (1e-10 against increments of ~1e-4), and the period repeats
+ * after it. Same for noise as a velocity. */
 static void test_band_integrated(void)
 {
     for (int kind = 0; kind < 2; kind++) {
@@ -886,11 +887,23 @@ static void test_band_integrated(void)
         }
         CHECK(ok);
         double o[3];
-        eval(s, 2.5 + 1, o);
-        if (kind == 0) {
-            CHECK_NEAR(o[1], 0, 1e-10);
-            CHECK(o[2] == 0);
+        eval(s, 2.5, o);
+        if (kind == 0) CHECK_NEAR(o[1], 0, 1e-10);
+        /* the period repeats: the integrated quantity is the closed form again two periods on
+         * (same knot phases; 1e-12 relative to the bound, the time reduction rounds at 1e-16),
+         * the velocity of the acceleration too, and the position advances by its value at the
+         * end of the first period each period (1e-12 against positions of ~1e-2) */
+        double x_end = o[0];
+        ok = 1;
+        for (int i = 0; i <= 20000; i += 37) {
+            double t = 0.5 + i * 1e-4, a[3], b[3], q[3];
+            eval(s, t, a);
+            eval(s, t + 2 * d.period, b);
+            eval(p, t + 2 * d.period, q);
+            ok &= fabs(b[order] - q[0]) <= 1e-12 * bound;
+            ok &= fabs(b[0] - a[0] - 2 * x_end) <= 1e-12 && (kind == 1 || fabs(b[1] - a[1]) <= 1e-12);
         }
+        CHECK(ok);
         eval(s, 0.4, o);
         CHECK(o[0] == 0 && o[1] == 0 && o[2] == 0);
         occ_signal_free(s);
