@@ -298,12 +298,30 @@ static int read_settle(occ_yaml *y, yaml_node_t *n, occ_scenario *s)
     return 1;
 }
 
+/* joint_damping: {method: joint_space | ode_rows, explicit_limit: h c / I} (docs/architecture.md). */
+static int read_joint_damping(occ_yaml *y, yaml_node_t *n, occ_sim_def *sim)
+{
+    static const char *const keys[] = {"method", "explicit_limit", NULL};
+    if (!occ_yaml_check_keys(y, n, "joint_damping", keys)) return 0;
+    yaml_node_t *m = occ_yaml_get(y, n, "method");
+    if (m) {
+        const char *v = occ_yaml_str(m);
+        if (v && strcmp(v, "joint_space") == 0) sim->ode_damping_rows = 0;
+        else if (v && strcmp(v, "ode_rows") == 0) sim->ode_damping_rows = 1;
+        else return occ_yaml_fail(y, m, "joint_damping method must be joint_space or ode_rows");
+    }
+    if (!optional_number(y, n, "explicit_limit", 1, &sim->explicit_damping_limit)) return 0;
+    if (!(sim->explicit_damping_limit >= 0) || !isfinite(sim->explicit_damping_limit))
+        return occ_yaml_fail(y, occ_yaml_get(y, n, "explicit_limit"), "joint_damping explicit_limit must be >= 0");
+    return 1;
+}
+
 /* The top-level mapping; `file` is the scenario path used to resolve relative paths. */
 static int read_scenario(occ_yaml *y, occ_scenario *s)
 {
     static const char *const keys[] = {"name", "description", "model", "base", "gravity",
         "gravity_magnitude", "settle", "duration", "step", "posture", "inputs", "output",
-        "limits", "implicit_stiffness", "muscles", "controllers", "seat", "contact", "belts",
+        "limits", "implicit_stiffness", "joint_damping", "muscles", "controllers", "seat", "contact", "belts",
         "initial_state", NULL};
     yaml_node_t *root = occ_yaml_root(y);
     if (!occ_yaml_check_keys(y, root, "scenario", keys)) return 0;
@@ -337,6 +355,7 @@ static int read_scenario(occ_yaml *y, occ_scenario *s)
         return occ_yaml_fail(y, occ_yaml_get(y, root, "step"), "step must be > 0 and <= duration");
     if ((n = occ_yaml_get(y, root, "implicit_stiffness")) && !occ_yaml_bool(y, n, &s->sim.implicit_stiffness))
         return 0;
+    if ((n = occ_yaml_get(y, root, "joint_damping")) && !read_joint_damping(y, n, &s->sim)) return 0;
     if ((n = occ_yaml_get(y, root, "muscles"))) {
         const char *m = occ_yaml_str(n);
         if (m && strcmp(m, "off") == 0) s->sim.muscles_off = 1;

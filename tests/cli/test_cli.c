@@ -104,6 +104,10 @@ int main(void)
     expect_bad_scenario("yaml_syntax", "inputs: [\n", "", "YAML syntax error");
     expect_bad_scenario("bad_number", "settle: fast\n", "4:", "'fast' is not a number");
     expect_bad_scenario("bad_unit", "settle: 3 furlongs\n", "4:", "unknown unit 'furlongs'");
+    expect_bad_scenario("bad_damping_method", "joint_damping: {method: rows}\n", "4:",
+                        "joint_damping method must be joint_space or ode_rows");
+    expect_bad_scenario("bad_damping_limit", "joint_damping: {explicit_limit: -1}\n", "4:",
+                        "joint_damping explicit_limit must be >= 0");
     expect_bad_scenario("no_body", "inputs:\n  - motion: T2\n    x: 0.01\n", "5:", "body 'T2' does not exist");
     expect_bad_scenario("no_joint", "posture:\n  C9-C10: [0, 0, 0.1]\n", "5:", "joint 'C9-C10' does not exist");
     expect_bad_scenario("posture_n", "posture:\n  C4-C5: [0, 0.1]\n", "5:", "list of 3");
