@@ -270,6 +270,12 @@ typedef struct occ_muscle {
  * optional FPE/TFL fields are resolved. Builds the four curve tables: about 0.65 ms. */
 int occ_muscle_init(occ_muscle *m, const occ_muscle_params *p, char *err, size_t errlen);
 
+/* As occ_muscle_init, but a curve whose (resolved, adjusted) parameters equal those of the
+ * same curve of `like` (a compiled muscle, may be NULL) is copied from it instead of built:
+ * the same numbers, without the table fit. A model's muscles mostly share the default curves. */
+int occ_muscle_init_like(occ_muscle *m, const occ_muscle_params *p, const occ_muscle *like, char *err,
+                         size_t errlen);
+
 /* Pennation angle of a fibre of length l (constant thickness: l sin(alpha) = l_opt sin(alpha_opt),
  * capped at maximum_pennation_angle). */
 double occ_muscle_pennation(const occ_muscle *m, double fiber_length);

@@ -365,7 +365,8 @@ static int compile_muscles(const occ_model_desc *d, const int *body_of_link, mod
         occ_model_muscle *mm = &m->muscles[i];
         snprintf(mm->name, sizeof mm->name, "%s", md->name);
         char why[512];
-        if (occ_muscle_init(&mm->mech, &md->params, why, sizeof why) != 0) {
+        /* neighbours mostly share their curves: copy what the previous muscle built */
+        if (occ_muscle_init_like(&mm->mech, &md->params, i > 0 ? &m->muscles[i - 1].mech : NULL, why, sizeof why) != 0) {
             /* the muscle module's message already names the muscle */
             snprintf(err, errlen, "%s:%d: %s", d->file, md->line, why);
             return 0;

@@ -95,16 +95,23 @@ static void opensim_adjust(occ_muscle_params *p)
     p->fv.eccentric_slope_at_vmax = 0.0;
 }
 
-static int build_curves(occ_muscle *m, char *err, size_t errlen)
+/* The four curves, each copied from `like` when its parameters are the same (all doubles,
+ * compared bit for bit), else built. */
+static int build_curves(occ_muscle *m, const occ_muscle *like, char *err, size_t errlen)
 {
     int rc;
-    if ((rc = occ_fpe_params_resolve(&m->p.fpe, err, errlen)) ||
-        (rc = occ_tfl_params_resolve(&m->p.tfl, err, errlen)) ||
-        (rc = occ_curve_active_force_length(&m->f_al, &m->p.afl, err, errlen)) ||
-        (rc = occ_curve_force_velocity(&m->f_v, &m->p.fv, err, errlen)) ||
-        (rc = occ_curve_fiber_force_length(&m->f_pe, &m->p.fpe, err, errlen)) ||
-        (rc = occ_curve_tendon_force_length(&m->f_t, &m->p.tfl, err, errlen)))
+    if ((rc = occ_fpe_params_resolve(&m->p.fpe, err, errlen)) || (rc = occ_tfl_params_resolve(&m->p.tfl, err, errlen)))
         return rc;
+#define SAME(field) (like && memcmp(&like->p.field, &m->p.field, sizeof m->p.field) == 0)
+    if (SAME(afl)) m->f_al = like->f_al;
+    else if ((rc = occ_curve_active_force_length(&m->f_al, &m->p.afl, err, errlen))) return rc;
+    if (SAME(fv)) m->f_v = like->f_v;
+    else if ((rc = occ_curve_force_velocity(&m->f_v, &m->p.fv, err, errlen))) return rc;
+    if (SAME(fpe)) m->f_pe = like->f_pe;
+    else if ((rc = occ_curve_fiber_force_length(&m->f_pe, &m->p.fpe, err, errlen))) return rc;
+    if (SAME(tfl)) m->f_t = like->f_t;
+    else if ((rc = occ_curve_tendon_force_length(&m->f_t, &m->p.tfl, err, errlen))) return rc;
+#undef SAME
     return OCC_MUSCLE_OK;
 }
 
@@ -126,6 +133,12 @@ static void pennation_setup(occ_muscle *m)
 
 int occ_muscle_init(occ_muscle *m, const occ_muscle_params *p, char *err, size_t errlen)
 {
+    return occ_muscle_init_like(m, p, NULL, err, errlen);
+}
+
+int occ_muscle_init_like(occ_muscle *m, const occ_muscle_params *p, const occ_muscle *like, char *err,
+                         size_t errlen)
+{
     const char *why = scalar_rule(p);
     if (why) {
         set_err(err, errlen, "muscle '%s': %s", p->name, why);
@@ -141,7 +154,7 @@ int occ_muscle_init(occ_muscle *m, const occ_muscle_params *p, char *err, size_t
         return OCC_MUSCLE_ECONFIG;
     }
     char cerr[200] = "";
-    int rc = build_curves(m, cerr, sizeof cerr);
+    int rc = build_curves(m, like, cerr, sizeof cerr);
     if (rc) {
         set_err(err, errlen, "muscle '%s': %s", p->name, cerr);
         return rc;
