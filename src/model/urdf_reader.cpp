@@ -386,6 +386,9 @@ private:
     std::vector<PointX> points_;
     std::vector<MuscleX> muscles_;
     std::map<std::string, int> link_index_, joint_index_, point_index_, muscle_index_;
+    /* the last muscle that passed check_muscle_params, compiled: the next one copies the
+     * curves they share instead of fitting them again (occ_muscle_init_like) */
+    std::unique_ptr<occ_muscle> checked_, checking_{new occ_muscle()};
 
     bool fail(int line, const std::string &owner, const std::string &rule);
     bool fail_at(const TiXmlElement *el, const std::string &rule)
@@ -1271,13 +1274,16 @@ bool Reader::read_via(const TiXmlElement *el, occ_via_desc *v)
     return true;
 }
 
-/* occ_muscle_init is the authority on the parameter ranges; its message starts with
+/* occ_muscle_init(_like) is the authority on the parameter ranges; its message starts with
  * "muscle 'NAME': ", which the owner of our message already says. */
 bool Reader::check_muscle_params(const TiXmlElement *el, const occ_muscle_params &p)
 {
-    occ_muscle compiled;
     char why[512] = "";
-    if (occ_muscle_init(&compiled, &p, why, sizeof why) == OCC_MUSCLE_OK) return true;
+    if (occ_muscle_init_like(checking_.get(), &p, checked_.get(), why, sizeof why) == OCC_MUSCLE_OK) {
+        if (!checked_) checked_.reset(new occ_muscle());
+        std::swap(checked_, checking_);
+        return true;
+    }
     std::string rule = why;
     std::string prefix = "muscle " + quoted(p.name) + ": ";
     if (rule.compare(0, prefix.size(), prefix) == 0) rule.erase(0, prefix.size());
