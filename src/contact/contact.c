@@ -151,9 +151,10 @@ static occ_contact_set *allocate(const occ_model *m, const occ_contact_def *def,
     s->points = calloc((size_t)nc * CONTACT_MAX_POINTS, sizeof *s->points);
     s->n_points = calloc((size_t)nc, sizeof *s->n_points);
     s->mesh_world = malloc(sizeof(double) * 3 * (size_t)(nv ? nv : 1));
+    s->motion = calloc((size_t)(m->n_bodies ? m->n_bodies : 1), sizeof *s->motion);
     s->channel_names = calloc((size_t)(def->n_pairs ? def->n_pairs : 1) * 7, CONTACT_CHANNEL_LEN);
     if (!s->laws || !s->pairs || !s->slots || !s->cand || !s->points || !s->n_points || !s->mesh_world ||
-        !s->channel_names) {
+        !s->motion || !s->channel_names) {
         occ_contact_free(s);
         return NULL;
     }
@@ -319,6 +320,7 @@ void occ_contact_free(occ_contact_set *s)
     free(s->points);
     free(s->n_points);
     free(s->mesh_world);
+    free(s->motion);
     free(s->channel_names);
     free(s);
 }

@@ -1,5 +1,5 @@
 /* contact_area.h - the area of a contact patch for the stress model (docs/contact.md
- * section 2): where the two undeformed surfaces cross, a plane normal to the contact normal
+ * section 4): where the two undeformed surfaces cross, a plane normal to the contact normal
  * cuts both geoms; each side's section is the projection on that plane of its part beyond
  * the plane, and the patch is the smaller of the two, at the level where it is largest. */
 #ifndef OCC_CONTACT_AREA_H

@@ -32,6 +32,12 @@ typedef struct contact_pair {
     occ_contact_out out;
 } contact_pair;
 
+/* A body's rigid motion at the current detection, read once per detection and body. */
+typedef struct contact_motion {
+    long detection;              /* the detection it was read at */
+    double com[3], vel[3], angvel[3]; /* world: centre of mass, its velocity, angular velocity */
+} contact_motion;
+
 /* A model geom used by some pair: one collision object of the back end. */
 typedef struct contact_slot {
     contact_shape shape;         /* its world pose this step (and world vertices of meshes) */
@@ -51,6 +57,8 @@ struct occ_contact_set {
     contact_point *points;       /* CONTACT_MAX_POINTS per candidate */
     int *n_points;               /* per candidate, as the back end wrote them */
     double *mesh_world;          /* world vertices of the mesh slots */
+    contact_motion *motion;      /* per model body */
+    long detection;              /* count of detections, stamps the motions */
     contact_ode *ode;
     contact_bullet *bullet;
     char *channel_names;         /* 7 per pair, CONTACT_CHANNEL_LEN each */

@@ -77,13 +77,27 @@ static void from_geom(const contact_shape *sh, const double local[3], double p[3
     for (int k = 0; k < 3; k++) p[k] += sh->pos[k];
 }
 
-static void point_velocity(const occ_contact_set *s, const contact_shape *sh, const double p[3], double v[3])
+/* The motion of a body, read from the data at the first use in this detection. */
+static const contact_motion *body_motion(occ_contact_set *s, int body)
 {
-    double in_geom[3], in_link[3], pos[3];
-    to_geom(sh, p, in_geom);
-    occ_mat_vec(sh->geom->rot, in_geom, in_link);
-    for (int k = 0; k < 3; k++) in_link[k] += sh->geom->pos[k];
-    occ_data_point_velocity(s->data, sh->geom->body, in_link, pos, v);
+    contact_motion *m = &s->motion[body];
+    if (m->detection != s->detection) {
+        occ_kinematics k;
+        occ_data_point_kinematics(s->data, body, s->model->bodies[body].com, &k);
+        for (int i = 0; i < 3; i++) m->com[i] = k.pos[i], m->vel[i] = k.vel[i], m->angvel[i] = k.angvel[i];
+        m->detection = s->detection;
+    }
+    return m;
+}
+
+/* The velocity of the body's material point at world position p. */
+static void point_velocity(const contact_motion *m, const double p[3], double v[3])
+{
+    const double *w = m->angvel;
+    double r[3] = {p[0] - m->com[0], p[1] - m->com[1], p[2] - m->com[2]};
+    v[0] = m->vel[0] + w[1] * r[2] - w[2] * r[1];
+    v[1] = m->vel[1] + w[2] * r[0] - w[0] * r[2];
+    v[2] = m->vel[2] + w[0] * r[1] - w[1] * r[0];
 }
 
 /* The patch of a candidate: depth-weighted normal and centre, and the sum of the depths. */
@@ -138,17 +152,17 @@ static void patch_friction(const occ_contact_law_def *law, const contact_candida
 /* Normal forces of the points: each carries its depth share of the elastic patch force plus
  * the damping of its own penetration rate (so rocking is damped too), clipped at 0. Returns
  * the total; fills the pressure centre. */
-static double point_normal_forces(const occ_contact_set *s, const contact_candidate *c, const contact_shape *a,
-                                  const contact_shape *b, const double n[3], double elastic, double damping,
-                                  double sum, double *N, double cop[3])
+static double point_normal_forces(const contact_candidate *c, const contact_motion *a, const contact_motion *b,
+                                  const double n[3], double elastic, double damping, double sum, double *N,
+                                  double cop[3])
 {
     double total = 0;
     for (int k = 0; k < 3; k++) cop[k] = 0;
     for (int i = 0; i < c->n_points; i++) {
         const contact_point *p = &c->points[i];
         double va[3], vb[3], dv[3], w = p->depth / sum;
-        point_velocity(s, a, p->pos, va);
-        point_velocity(s, b, p->pos, vb);
+        point_velocity(a, p->pos, va);
+        point_velocity(b, p->pos, vb);
         for (int k = 0; k < 3; k++) dv[k] = va[k] - vb[k];
         N[i] = w * (elastic - damping * occ_dot(n, dv));
         if (!(N[i] > 0)) N[i] = 0; /* contact never pulls */
@@ -180,11 +194,12 @@ static void candidate_compute(occ_contact_set *s, contact_candidate *c, int comm
     }
     double area = law->model == OCC_CONTACT_STRESS ? contact_area(a, b, n, depth, c->points[0].pos) : 1;
     double elastic = contact_law_elastic(law, &st->hyst, depth) * area;
-    double total = point_normal_forces(s, c, a, b, n, elastic, law->damping * area, sum, N, cop);
+    const contact_motion *ma = body_motion(s, a->geom->body), *mb = body_motion(s, b->geom->body);
+    double total = point_normal_forces(c, ma, mb, n, elastic, law->damping * area, sum, N, cop);
     double Ft[3] = {0, 0, 0};
     if (law->friction > 0) {
-        point_velocity(s, a, centre, va);
-        point_velocity(s, b, centre, vb);
+        point_velocity(ma, centre, va);
+        point_velocity(mb, centre, vb);
         for (int k = 0; k < 3; k++) v_rel[k] = va[k] - vb[k];
         patch_friction(law, c, st, a, b, n, centre, v_rel, total, Ft);
     }
@@ -225,6 +240,7 @@ static void pair_outputs(occ_contact_set *s, contact_pair *p)
 void contact_compute(occ_contact_set *s, int commit)
 {
     double t0 = profile_clock(s);
+    s->detection++;
     pose_slots(s);
     detect(s);
     double t1 = profile_clock(s);

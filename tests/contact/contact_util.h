@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "check.h"
+#include "math/rot.h"
 #include "occusim/contact.h"
 #include "occusim/occusim.h"
 
@@ -71,6 +72,17 @@ static inline occ_contact_set *cu_contact(const occ_model *m, occ_data *d, occ_c
     occ_contact_set *s = occ_contact_create(m, d, &def, "test", err, sizeof err);
     if (!s) fprintf(stderr, "%s\n", err);
     return s;
+}
+
+/* A geom of the given type and sizes on its body's origin (for the area functions). */
+static inline occ_geom cu_geom(occ_geom_type type, double s0, double s1, double s2)
+{
+    occ_geom g;
+    memset(&g, 0, sizeof g);
+    g.type = type;
+    g.size[0] = s0, g.size[1] = s1, g.size[2] = s2;
+    occ_mat_identity(g.rot);
+    return g;
 }
 
 /* World position of a body's link origin. */
