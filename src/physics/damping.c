@@ -49,9 +49,19 @@ void sim_damping_free(damping_tree *t)
     free(t->x);
     free(t->anc);
     free(t->anc_first);
+    free(t->anc_chain);
     free(t->body_inertia);
     free(t->pose);
     free(t->x_pred);
+    free(t->r);
+    free(t->mb);
+    free(t->mJ);
+    free(t->mnz);
+    free(t->mnz_n);
+    free(t->mW);
+    free(t->mstamp);
+    free(t->mcount);
+    free(t->mtouched);
     free(t->base);
     free(t->last_dof);
     free(t->inert);
@@ -210,13 +220,24 @@ int sim_damping_layout(occ_data *d)
     t->diag = malloc(sizeof(double) * nn);
     t->x = malloc(sizeof(double) * nn);
     t->x_pred = malloc(sizeof(double) * nn);
+    t->r = malloc(sizeof(double) * nn);
+    size_t nm = m->n_muscles ? (size_t)m->n_muscles : 1;
+    t->mb = calloc(nm, sizeof(double));
+    t->mJ = calloc(nm * nn, sizeof(double));
+    t->mnz = malloc(sizeof(int) * nm * nn);
+    t->mnz_n = calloc(nm, sizeof(int));
+    t->mW = malloc(sizeof(double) * 6 * nbb);
+    t->mstamp = calloc(nbb, sizeof(unsigned));
+    t->mcount = malloc(sizeof(int) * nbb);
+    t->mtouched = malloc(sizeof(int) * nbb);
     t->anc_first = malloc(sizeof(int) * (nn + 1));
     t->body_inertia = malloc(sizeof(double) * 10 * nbb);
     t->pose = malloc(sizeof(double) * 12 * nbb);
     t->inert = malloc(sizeof(double) * 13 * nbb);
     t->W = malloc(sizeof(double) * 6 * nbb);
     if (!t->dof_parent || !t->dof_joint || !t->dof_body || !t->dof_rot || !t->dof_axis || !t->D || !t->s ||
-        !t->diag || !t->x || !t->x_pred || !t->anc_first || !t->body_inertia || !t->pose || !t->inert || !t->W) {
+        !t->diag || !t->x || !t->x_pred || !t->r || !t->mb || !t->mJ || !t->mnz ||
+        !t->mnz_n || !t->mW || !t->mstamp || !t->mcount || !t->mtouched || !t->anc_first || !t->body_inertia || !t->pose || !t->inert || !t->W) {
         free(kind);
         free(stiff);
         return sim_fail(d, "out of memory");
@@ -255,9 +276,15 @@ int sim_damping_layout(occ_data *d)
     t->anc = malloc(sizeof(int) * (total ? (size_t)total : 1));
     t->Lp = malloc(sizeof(double) * (total ? (size_t)total : 1));
     if (!t->anc || !t->Lp) return sim_fail(d, "out of memory");
+    t->anc_chain = malloc(n ? (size_t)n : 1);
+    if (!t->anc_chain) return sim_fail(d, "out of memory");
     for (k = 0; k < n; k++) {
-        int *a = t->anc + t->anc_first[k];
-        for (int i = t->dof_parent[k]; i >= 0; i = t->dof_parent[i]) *a++ = i;
+        int *a = t->anc + t->anc_first[k], len = 0;
+        t->anc_chain[k] = 1;
+        for (int i = t->dof_parent[k]; i >= 0; i = t->dof_parent[i], len++) {
+            *a++ = i;
+            t->anc_chain[k] &= i == k - 1 - len;
+        }
     }
     /* mass and inertia about the COM in body axes, as ODE holds them */
     for (int b = 0; b < nb; b++) {
@@ -428,9 +455,8 @@ static void inertia_times(const double *ci, const double *s, double F[6])
 static int dof_body(const occ_data *d, int k) { return d->dt.dof_body[k]; }
 
 /* M + h D by the composite-rigid-body method, packed per DOF along its ancestors (row k:
- * Lp[anc_first[k] + q] is the entry at ancestor anc[anc_first[k] + q]; diag[k] the diagonal),
- * then factorised in place as L^T D L; returns 0 when a pivot is not positive. */
-static int assemble_and_factorise(occ_data *d, double h)
+ * Lp[anc_first[k] + q] is the entry at ancestor anc[anc_first[k] + q]; diag[k] the diagonal). */
+static void assemble(occ_data *d, double h)
 {
     damping_tree *t = &d->dt;
     int n = t->n_dof;
@@ -441,6 +467,13 @@ static int assemble_and_factorise(occ_data *d, double h)
         diag[k] = pair(t->s + 6 * k, F) + h * t->D[k];
         for (int q = t->anc_first[k]; q < t->anc_first[k + 1]; q++) Lp[q] = pair(t->s + 6 * t->anc[q], F);
     }
+}
+
+/* The packed matrix factorised in place as L^T D L; returns 0 when a pivot is not positive. */
+static int factorise(damping_tree *t)
+{
+    int n = t->n_dof;
+    double *Lp = t->Lp, *diag = t->diag;
     /* the ancestors of the p-th ancestor i of k are the tail of k's list after p: row i's
      * entries line up with row k's, and the update is one contiguous loop */
     for (int k = n - 1; k >= 0; k--) {
@@ -484,17 +517,24 @@ int sim_damping_apply(occ_data *d, double h)
     damping_tree *t = &d->dt;
     int n = t->n_dof, any = 0;
     for (int k = 0; k < n; k++) any |= t->D[k] > 0;
-    t->applied = any;
-    if (!any) return 0;
+    int muscles = n > 0 && !d->def.muscles_off && m->n_muscles > 0;
+    t->applied = 0;
+    if (!any && !muscles) return 0;
     double *O = t->O;
     vec_copy(O, dBodyGetPosition(d->body[dof_body(d, 0)]));
     predict_poses(d, h);
     motion_vectors(d, O);
     subtree_sums(d, O, h);
-    if (!assemble_and_factorise(d, h)) return sim_fail(d, "t = %.6f s: joint-space damping: singular inertia", d->time);
+    assemble(d, h);
+    muscles = muscles && sim_muscle_damping_assemble(d, h);
+    if (!any && !muscles) return 0;
+    t->applied = 1;
+    if (!factorise(t)) return sim_fail(d, "t = %.6f s: joint-space damping: singular inertia", d->time);
     for (int k = 0; k < n; k++) t->x[k] = pair(t->s + 6 * k, t->W + 6 * dof_body(d, k));
+    if (muscles) sim_muscle_damping_rhs(d, h, t->x);
     solve(t);
     memcpy(t->x_pred, t->x, sizeof(double) * (size_t)n);
+    if (muscles) sim_muscle_damping_apply(d, t->x);
     for (int k = 0; k < n; k++) {
         if (!(t->D[k] > 0)) continue;
         const occ_joint *jt = &m->joints[t->dof_joint[k]];
@@ -541,10 +581,14 @@ void sim_damping_correct(occ_data *d, double h)
     int n = t->n_dof;
     if (!t->applied) return;
     /* the damping used the predicted rate x; forces the prediction left out (constraint
-     * stabilisation, gyroscopic terms) moved the joints to u instead. Implicit Euler would
-     * have given u - (M + h D)^-1 h D (u - x): correct the velocities, and the positions by
-     * h times that change, as if the step had been taken with it */
-    for (int k = 0; k < n; k++) t->x[k] = t->D[k] > 0 ? -h * t->D[k] * (joint_rate(d, k) - t->x_pred[k]) : 0;
+     * stabilisation, gyroscopic terms) moved the joints to u instead. With K the implicit
+     * damping (D and the muscles' b J J^T), implicit Euler would have given
+     * u - (M + h K)^-1 h K (u - x): correct the velocities, and the positions by h times that
+     * change, as if the step had been taken with it */
+    for (int k = 0; k < n; k++) t->r[k] = t->dof_joint[k] >= 0 ? joint_rate(d, k) - t->x_pred[k] : 0;
+    for (int k = 0; k < n; k++) t->x[k] = t->D[k] * t->r[k];
+    if (!d->def.muscles_off) sim_muscle_damping_times(d, t->r, t->x);
+    for (int k = 0; k < n; k++) t->x[k] *= -h;
     solve(t);
     for (int b = 0; b < m->n_bodies; b++) {
         double *V = t->W + 6 * b; /* reused: the body's twist change about O */

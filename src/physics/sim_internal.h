@@ -55,9 +55,18 @@ typedef struct damping_tree {
                              ancestors (packed like anc) and its diagonal */
     double *x;            /* per DOF: right-hand side, then end-of-step joint velocity */
     double *x_pred;       /* per DOF: the predicted end-of-step velocity the damping used */
+    double *r;            /* per DOF: the correction's u - x */
+    /* muscle_damping.c: per muscle the fibre-damping slope b (N s/m, 0: none this step), its
+     * path rate row J over the DOFs (dense, n_dof each) and that row's nonzero DOFs */
+    double *mb, *mJ;
+    int *mnz, *mnz_n;
+    double *mW;           /* per body: the unit tension's wrench summed over its subtree, 6 */
+    unsigned *mstamp, mvisit; /* per body: the visit that last reset it; the current visit */
+    int *mcount, *mtouched; /* per body: path ends below it; the bodies of this visit */
     double O[3];          /* reference point of this step's motion vectors and inertias */
     int applied;          /* damping forces were applied this step: correct after it */
     int *anc, *anc_first; /* per DOF: its ancestor DOFs, nearest first: anc[anc_first[k]..anc_first[k+1]) */
+    unsigned char *anc_chain; /* per DOF: its ancestors are k-1, k-2, ... (a chain) */
     double *body_inertia; /* per body: mass and inertia about the COM in body axes, 10 */
     double *pose;         /* per body: predicted end-of-step COM and axes, 12 */
     int *base;            /* per body: the kinematic body its tree hangs from; -1 none; -2 not free */
@@ -119,6 +128,15 @@ int sim_update_joints(occ_data *d);
 int sim_damping_layout(occ_data *d);
 int sim_damping_apply(occ_data *d, double h);
 void sim_damping_correct(occ_data *d, double h);
+
+/* muscle_damping.c: the rigid-tendon muscles' fibre damping inside that solve. Assemble adds
+ * h b J J^T to the packed matrix (after M + h D, before factorising) and returns 1 when any
+ * muscle took part; rhs adds h b J v_now; apply puts the tension b (J x - v_now) on each path;
+ * times adds sum b J (J r) to y. */
+int sim_muscle_damping_assemble(occ_data *d, double h);
+void sim_muscle_damping_rhs(occ_data *d, double h, double *rhs);
+void sim_muscle_damping_apply(occ_data *d, const double *x);
+void sim_muscle_damping_times(const occ_data *d, const double *r, double *y);
 void sim_damping_free(damping_tree *t);
 
 /* drive.c: kinematically driven bodies. */
