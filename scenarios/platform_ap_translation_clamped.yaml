@@ -7,7 +7,7 @@ description: platform AP translation 0.2-10 Hz, pelvis clamped, lumbar + neck co
 model: ../models/occupant_m50.urdf
 seat: ../seats/motion_platform.yaml
 gravity: sitting
-settle: {max: 3 s, damping: 1}   # fixed: the hanging feet keep swinging (no foot support in the rig)
+settle: {max: 10 s, min: 0.3 s, speed: 5 mm/s, damping: 1}
 duration: 20
 step: 1 ms
 posture:

@@ -7,7 +7,7 @@ description: thorax push at T10, 60 N preload + multisine to 15 Hz, pelvis clamp
 model: ../models/occupant_m50.urdf
 seat: ../seats/thorax_pusher.yaml
 gravity: sitting
-settle: {max: 3 s, damping: 1}   # fixed: the hanging feet keep swinging (no foot support in the rig)
+settle: {max: 10 s, min: 0.3 s, speed: 5 mm/s, damping: 1}
 duration: 20
 step: 1 ms
 posture:

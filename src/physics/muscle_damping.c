@@ -1,11 +1,10 @@
-/* muscle_damping.c - the fibre damping of rigid-tendon muscles, made implicit in the joint-space
- * damping solve (damping.c).
+/* muscle_damping.c - the velocity dependence of rigid-tendon muscles (fibre damping and the
+ * active force-velocity slope), made implicit in the joint-space damping solve (damping.c).
  *
- * The Millard fibre damping is a linear viscous element along the path: with a rigid tendon
- * its tension grows by b = F_max beta cos^2(alpha) / (l_opt v_max) per m/s of lengthening.
- * Applied explicitly, at the state of the start of the step, its h b r^2 / I on a light
- * vertebra exceeds explicit Euler's limit of 2 and the neck keeps a period-two limit cycle
- * (docs/controllers.md 6.3). Here each muscle's path rate in the tree DOFs, v = J u, adds
+ * With a rigid tendon a muscle's tension grows by b = F_max (beta + a f_L f_V') cos^2(alpha) /
+ * (l_opt v_max) per m/s of lengthening (occ_muscle_out.dforce_dvelocity). Applied explicitly,
+ * at the state of the start of the step, its h b r^2 / I on a light vertebra exceeds explicit
+ * Euler's limit of 2 and the neck keeps a period-two limit cycle (docs/controllers.md 6.3). Here each muscle's path rate in the tree DOFs, v = J u, adds
  * h b J J^T to the tree's M + h D and h b J v_now to its right-hand side; after the solve the
  * tension b (J x - v_now) is applied along the path: the damping then acts on the end-of-step
  * rate, as implicit Euler. J is the path's rate under each DOF's motion vector, from the unit
@@ -18,15 +17,15 @@
 #include "muscle/path.h"
 #include "physics/sim_internal.h"
 
-/* The damping slope of muscle i (N s/m along its path), 0 when it carries no tension or its
- * tendon is compliant (its fibre velocity is then a state of its own). */
+/* The velocity slope of muscle i's tension (N s/m along its path: the fibre damping and the
+ * active force-velocity slope, at fixed activation), 0 while slack, clamped or saturated, and
+ * for a compliant tendon (its fibre velocity is then a state of its own). */
 static double damping_slope(const occ_data *d, int i)
 {
     const occ_muscle *m = &d->model->muscles[i].mech;
     const occ_muscle_state *ms = &d->muscle[i];
-    if (!m->p.ignore_tendon_compliance || !(ms->out.force > 0) || ms->out.damping_fiber_force == 0) return 0;
-    double c = ms->out.cos_pennation;
-    return m->p.max_isometric_force * m->p.fiber_damping * c * c * m->inv_velocity_scale;
+    if (!m->p.ignore_tendon_compliance || !(ms->out.force > 0)) return 0;
+    return fmax(ms->out.dforce_dvelocity, 0);
 }
 
 /* Adds the unit tension's wrench about O on via k's body, `sign` +1 at a segment's end. */

@@ -6,8 +6,7 @@
  * belt forces on it (minus the forces on the belt ends anchored on the rig: a belt is massless)
  * must equal -m g within 0.5 % of m |g|. Tolerance: the occupant is at rest to the settling
  * tolerance (5 mm/s), so the inertial forces left are of the order of m * 5 mm/s over the settling
- * time constant, far below 0.5 %; scenarios that settle for a fixed time (hanging limbs that keep
- * creeping) are checked at the same tolerance, which their slow limbs stay within. */
+ * time constant, far below 0.5 %. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -16,17 +15,16 @@
 #include "occusim/occusim.h"
 #include "report/rp_run.h"
 
-/* NOT covered yet: the kneeling rigs (motion_platform, thorax_pusher). With the lumbar
- * controller alone and a ligamentous neck their hanging feet keep a slow oscillation (0.03-0.1
- * rad/s after 20 s of settling), and with active neck muscles the Happee loop keeps a limit cycle
- * at the step rate (docs/performance.md, active neck): neither comes to rest to 0.01 rad/s, so
- * their balance cannot be checked at 0.5 %. Issue 3 stays open on this (NOTES.md). */
+/* Every rig: the kneeling ones (motion platform, thorax pusher) with their lumbar and Happee
+ * neck controllers active, the muscles' velocity terms implicit (src/physics/muscle_damping.c). */
 static const char *scenarios[] = {
     "scenarios/car_seat_vertical_vibration.yaml",  /* car seat: compliant cushion, backrest, head restraint */
     "scenarios/sled_pulse_harness_full_body.yaml", /* rigid sled seat with the harness */
     "scenarios/rear_impact_4g3_dv5k8.yaml",        /* rigid rear-impact seat */
     "scenarios/falling_heads_supine_trapdoor.yaml",
     "scenarios/falling_heads_prone_trapdoor.yaml",
+    "scenarios/platform_ap_translation_clamped.yaml", /* motion platform: kneeling support, pelvis clamp */
+    "scenarios/thorax_push_kneeling_clamped.yaml",    /* thorax pusher: kneeling support, pelvis clamp, rod */
 };
 
 /* Sum of the columns whose names match `pattern` in row 0. */
