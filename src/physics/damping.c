@@ -54,6 +54,8 @@ void sim_damping_free(damping_tree *t)
     free(t->pose);
     free(t->x_pred);
     free(t->r);
+    free(t->u_now);
+    free(t->mJu);
     free(t->mb);
     free(t->mJ);
     free(t->mnz);
@@ -221,8 +223,10 @@ int sim_damping_layout(occ_data *d)
     t->x = malloc(sizeof(double) * nn);
     t->x_pred = malloc(sizeof(double) * nn);
     t->r = malloc(sizeof(double) * nn);
+    t->u_now = malloc(sizeof(double) * nn);
     size_t nm = m->n_muscles ? (size_t)m->n_muscles : 1;
     t->mb = calloc(nm, sizeof(double));
+    t->mJu = calloc(nm, sizeof(double));
     t->mJ = calloc(nm * nn, sizeof(double));
     t->mnz = malloc(sizeof(int) * nm * nn);
     t->mnz_n = calloc(nm, sizeof(int));
@@ -236,7 +240,7 @@ int sim_damping_layout(occ_data *d)
     t->inert = malloc(sizeof(double) * 13 * nbb);
     t->W = malloc(sizeof(double) * 6 * nbb);
     if (!t->dof_parent || !t->dof_joint || !t->dof_body || !t->dof_rot || !t->dof_axis || !t->D || !t->s ||
-        !t->diag || !t->x || !t->x_pred || !t->r || !t->mb || !t->mJ || !t->mnz ||
+        !t->diag || !t->x || !t->x_pred || !t->r || !t->u_now || !t->mJu || !t->mb || !t->mJ || !t->mnz ||
         !t->mnz_n || !t->mW || !t->mstamp || !t->mcount || !t->mtouched || !t->anc_first || !t->body_inertia || !t->pose || !t->inert || !t->W) {
         free(kind);
         free(stiff);
@@ -526,6 +530,8 @@ int sim_damping_apply(occ_data *d, double h)
     motion_vectors(d, O);
     subtree_sums(d, O, h);
     assemble(d, h);
+    if (muscles)
+        for (int k = 0; k < n; k++) t->u_now[k] = sim_damping_rate(d, k);
     muscles = muscles && sim_muscle_damping_assemble(d, h);
     if (!any && !muscles) return 0;
     t->applied = 1;
@@ -555,12 +561,18 @@ int sim_damping_apply(occ_data *d, double h)
     return 0;
 }
 
-/* Joint velocity of DOF k now (after the step), along its motion vector. */
-static double joint_rate(const occ_data *d, int k)
+double sim_damping_rate(const occ_data *d, int k)
 {
     const damping_tree *t = &d->dt;
-    const occ_joint *jt = &d->model->joints[t->dof_joint[k]];
     const double *s = t->s + 6 * k;
+    if (t->dof_joint[k] < 0) {
+        /* a free root: its COM velocity and its angular velocity */
+        dBodyID b = d->body[t->dof_body[k]];
+        const dReal *v = t->dof_rot[k] ? dBodyGetAngularVel(b) : dBodyGetLinearVel(b);
+        const double *a = t->dof_rot[k] ? s : s + 3;
+        return a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+    }
+    const occ_joint *jt = &d->model->joints[t->dof_joint[k]];
     dBodyID c = d->body[jt->child], p = d->body[jt->parent];
     if (t->dof_rot[k]) {
         const dReal *wc = dBodyGetAngularVel(c), *wp = dBodyGetAngularVel(p);
@@ -585,7 +597,7 @@ void sim_damping_correct(occ_data *d, double h)
      * damping (D and the muscles' b J J^T), implicit Euler would have given
      * u - (M + h K)^-1 h K (u - x): correct the velocities, and the positions by h times that
      * change, as if the step had been taken with it */
-    for (int k = 0; k < n; k++) t->r[k] = t->dof_joint[k] >= 0 ? joint_rate(d, k) - t->x_pred[k] : 0;
+    for (int k = 0; k < n; k++) t->r[k] = sim_damping_rate(d, k) - t->x_pred[k];
     for (int k = 0; k < n; k++) t->x[k] = t->D[k] * t->r[k];
     if (!d->def.muscles_off) sim_muscle_damping_times(d, t->r, t->x);
     for (int k = 0; k < n; k++) t->x[k] *= -h;

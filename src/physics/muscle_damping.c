@@ -109,6 +109,16 @@ static void path_jacobian(occ_data *d, int i)
     t->mnz_n[i] = n_nz;
 }
 
+/* J . v over the muscle's nonzero DOFs. */
+static double row_times(const damping_tree *t, int i, const double *v)
+{
+    const double *J = t->mJ + (size_t)i * t->n_dof;
+    const int *nz = t->mnz + (size_t)i * t->n_dof;
+    double sum = 0;
+    for (int a = 0; a < t->mnz_n[i]; a++) sum += J[nz[a]] * v[nz[a]];
+    return sum;
+}
+
 int sim_muscle_damping_assemble(occ_data *d, double h)
 {
     damping_tree *t = &d->dt;
@@ -122,6 +132,7 @@ int sim_muscle_damping_assemble(occ_data *d, double h)
             continue;
         }
         any = 1;
+        t->mJu[i] = row_times(t, i, t->u_now);
         const double *J = t->mJ + (size_t)i * t->n_dof;
         const int *nz = t->mnz + (size_t)i * t->n_dof;
         double hb = h * t->mb[i];
@@ -147,16 +158,6 @@ int sim_muscle_damping_assemble(occ_data *d, double h)
     return any;
 }
 
-/* J . v over the muscle's nonzero DOFs. */
-static double row_times(const damping_tree *t, int i, const double *v)
-{
-    const double *J = t->mJ + (size_t)i * t->n_dof;
-    const int *nz = t->mnz + (size_t)i * t->n_dof;
-    double sum = 0;
-    for (int a = 0; a < t->mnz_n[i]; a++) sum += J[nz[a]] * v[nz[a]];
-    return sum;
-}
-
 static void add_row(const damping_tree *t, int i, double factor, double *y)
 {
     const double *J = t->mJ + (size_t)i * t->n_dof;
@@ -168,7 +169,7 @@ void sim_muscle_damping_rhs(occ_data *d, double h, double *rhs)
 {
     const damping_tree *t = &d->dt;
     for (int i = 0; i < d->model->n_muscles; i++)
-        if (t->mb[i] > 0) add_row(t, i, h * t->mb[i] * d->muscle[i].velocity, rhs);
+        if (t->mb[i] > 0) add_row(t, i, h * t->mb[i] * t->mJu[i], rhs);
 }
 
 void sim_muscle_damping_apply(occ_data *d, const double *x)
@@ -176,7 +177,7 @@ void sim_muscle_damping_apply(occ_data *d, const double *x)
     const damping_tree *t = &d->dt;
     for (int i = 0; i < d->model->n_muscles; i++) {
         if (!(t->mb[i] > 0)) continue;
-        double dT = t->mb[i] * (row_times(t, i, x) - d->muscle[i].velocity);
+        double dT = t->mb[i] * (row_times(t, i, x) - t->mJu[i]);
         occ_path_apply(d, &d->model->muscles[i], dT, d->via_pos + 3 * d->via_first[i]);
     }
 }

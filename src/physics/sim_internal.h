@@ -56,9 +56,10 @@ typedef struct damping_tree {
     double *x;            /* per DOF: right-hand side, then end-of-step joint velocity */
     double *x_pred;       /* per DOF: the predicted end-of-step velocity the damping used */
     double *r;            /* per DOF: the correction's u - x */
+    double *u_now;        /* per DOF: the rate at the start of the step (muscles only) */
     /* muscle_damping.c: per muscle the fibre-damping slope b (N s/m, 0: none this step), its
      * path rate row J over the DOFs (dense, n_dof each) and that row's nonzero DOFs */
-    double *mb, *mJ;
+    double *mb, *mJ, *mJu; /* mJu: J u_now, the path rate the rows give now */
     int *mnz, *mnz_n;
     double *mW;           /* per body: the unit tension's wrench summed over its subtree, 6 */
     unsigned *mstamp, mvisit; /* per body: the visit that last reset it; the current visit */
@@ -129,9 +130,13 @@ int sim_damping_layout(occ_data *d);
 int sim_damping_apply(occ_data *d, double h);
 void sim_damping_correct(occ_data *d, double h);
 
+/* Rate of DOF k along its motion vector at the current body velocities. */
+double sim_damping_rate(const occ_data *d, int k);
+
 /* muscle_damping.c: the rigid-tendon muscles' fibre damping inside that solve. Assemble adds
  * h b J J^T to the packed matrix (after M + h D, before factorising) and returns 1 when any
- * muscle took part; rhs adds h b J v_now; apply puts the tension b (J x - v_now) on each path;
+ * muscle took part (u_now set first); rhs adds h b J (J u_now); apply puts the tension
+ * b J (x - u_now) on each path;
  * times adds sum b J (J r) to y. */
 int sim_muscle_damping_assemble(occ_data *d, double h);
 void sim_muscle_damping_rhs(occ_data *d, double h, double *rhs);

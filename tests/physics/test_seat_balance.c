@@ -16,7 +16,12 @@
 #include "report/rp_run.h"
 
 /* Every rig: the kneeling ones (motion platform, thorax pusher) with their lumbar and Happee
- * neck controllers active, the muscles' velocity terms implicit (src/physics/muscle_damping.c). */
+ * neck controllers active, the muscles' velocity terms implicit (src/physics/muscle_damping.c).
+ * The thorax pusher settles to its scenario's own tolerance (5 mm/s, 0.05 rad/s): its hanging
+ * feet keep chattering against the shin pads at up to 0.05 rad/s for 20 s (stick and slip of
+ * the pads' friction); the looser rest leaves 0.43 % (measured) of the weight unbalanced,
+ * inside the 0.5 % bound but with little margin (NOTES.md). */
+static const char *own_settle = "scenarios/thorax_push_kneeling_clamped.yaml";
 static const char *scenarios[] = {
     "scenarios/car_seat_vertical_vibration.yaml",  /* car seat: compliant cushion, backrest, head restraint */
     "scenarios/sled_pulse_harness_full_body.yaml", /* rigid sled seat with the harness */
@@ -43,12 +48,12 @@ static void check_scenario(const char *path)
     occ_scenario *plain = occ_scenario_load(path, err, sizeof err);
     int belts = plain && plain->seat.n_belts > 0;
     occ_scenario_free(plain);
-    occ_override ov[] = {{"settle", "{max: 8 s, min: 0.5 s, speed: 1 mm/s, angular_speed: 0.01, damping: 1}"},
-                         {"duration", "1 ms"},
+    occ_override ov[] = {{"duration", "1 ms"},
                          {"output.rate", "1000"},
                          {"output.channels", belts ? "['contact.*.force.*', 'belt.*.anchor0.*', 'belt.*.anchor1.*']"
-                                                   : "['contact.*.force.*']"}};
-    occ_scenario *s = occ_scenario_load_with(path, ov, 4, err, sizeof err);
+                                                   : "['contact.*.force.*']"},
+                         {"settle", "{max: 8 s, min: 0.5 s, speed: 1 mm/s, angular_speed: 0.01, damping: 1}"}};
+    occ_scenario *s = occ_scenario_load_with(path, ov, strcmp(path, own_settle) == 0 ? 3 : 4, err, sizeof err);
     CHECK(s != NULL);
     if (!s) {
         fprintf(stderr, "%s\n", err);
