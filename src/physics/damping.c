@@ -59,11 +59,10 @@ void sim_damping_free(damping_tree *t)
     free(t->mb);
     free(t->mJ);
     free(t->mnz);
-    free(t->mnz_n);
+    free(t->mnz_first);
+    free(t->mtouch);
+    free(t->mtouch_first);
     free(t->mW);
-    free(t->mstamp);
-    free(t->mcount);
-    free(t->mtouched);
     free(t->base);
     free(t->last_dof);
     free(t->inert);
@@ -227,21 +226,14 @@ int sim_damping_layout(occ_data *d)
     size_t nm = m->n_muscles ? (size_t)m->n_muscles : 1;
     t->mb = calloc(nm, sizeof(double));
     t->mJu = calloc(nm, sizeof(double));
-    t->mJ = calloc(nm * nn, sizeof(double));
-    t->mnz = malloc(sizeof(int) * nm * nn);
-    t->mnz_n = calloc(nm, sizeof(int));
     t->mW = malloc(sizeof(double) * 6 * nbb);
-    t->mstamp = calloc(nbb, sizeof(unsigned));
-    t->mcount = malloc(sizeof(int) * nbb);
-    t->mtouched = malloc(sizeof(int) * nbb);
     t->anc_first = malloc(sizeof(int) * (nn + 1));
     t->body_inertia = malloc(sizeof(double) * 10 * nbb);
     t->pose = malloc(sizeof(double) * 12 * nbb);
     t->inert = malloc(sizeof(double) * 13 * nbb);
     t->W = malloc(sizeof(double) * 6 * nbb);
     if (!t->dof_parent || !t->dof_joint || !t->dof_body || !t->dof_rot || !t->dof_axis || !t->D || !t->s ||
-        !t->diag || !t->x || !t->x_pred || !t->r || !t->u_now || !t->mJu || !t->mb || !t->mJ || !t->mnz ||
-        !t->mnz_n || !t->mW || !t->mstamp || !t->mcount || !t->mtouched || !t->anc_first || !t->body_inertia || !t->pose || !t->inert || !t->W) {
+        !t->diag || !t->x || !t->x_pred || !t->r || !t->u_now || !t->mJu || !t->mb || !t->mW || !t->anc_first || !t->body_inertia || !t->pose || !t->inert || !t->W) {
         free(kind);
         free(stiff);
         return sim_fail(d, "out of memory");
@@ -298,6 +290,7 @@ int sim_damping_layout(occ_data *d)
         for (int i = 0; i < 3; i++)
             for (int c = 0; c < 3; c++) t->body_inertia[10 * b + 1 + 3 * i + c] = ms.I[4 * i + c];
     }
+    if (sim_muscle_damping_layout(d)) return 1;
     t->dirty = 0;
     return 0;
 }

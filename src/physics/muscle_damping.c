@@ -28,94 +28,122 @@ static double damping_slope(const occ_data *d, int i)
     return fmax(ms->out.dforce_dvelocity, 0);
 }
 
-/* Adds the unit tension's wrench about O on via k's body, `sign` +1 at a segment's end. */
-static void add_end(damping_tree *t, int body, const double *p, const double e[3], double sign, const double O[3])
+int sim_muscle_damping_layout(occ_data *d)
+{
+    damping_tree *t = &d->dt;
+    const occ_model *m = d->model;
+    int nm = m->n_muscles, nb = m->n_bodies;
+    size_t cap = (size_t)(nm ? nm : 1);
+    t->mtouch_first = malloc(sizeof(int) * (cap + 1));
+    t->mnz_first = malloc(sizeof(int) * (cap + 1));
+    int *count = malloc(sizeof(int) * (nb ? nb : 1)), *stamp = calloc(nb ? nb : 1, sizeof(int));
+    int *touch = malloc(sizeof(int) * (size_t)(nb ? nb : 1) * cap), *nz = malloc(sizeof(int) * cap * (size_t)(t->n_dof ? t->n_dof : 1));
+    if (!t->mtouch_first || !t->mnz_first || !count || !stamp || !touch || !nz) {
+        free(count), free(stamp), free(touch), free(nz);
+        return sim_fail(d, "out of memory");
+    }
+    int n_touch = 0, n_nz = 0;
+    for (int i = 0; i < nm; i++) {
+        const occ_model_muscle *mm = &m->muscles[i];
+        int first = n_touch, ends = 0;
+        t->mtouch_first[i] = first;
+        t->mnz_first[i] = n_nz;
+        /* the bodies on the paths from the ends up to their tree's top, and the ends below each */
+        for (int k = 1; k < mm->n_via; k++) {
+            int e[2] = {mm->via[k - 1].body, mm->via[k].body};
+            if (e[0] == e[1]) continue;
+            for (int s = 0; s < 2; s++) {
+                ends++;
+                if (t->base[e[s]] == -2) continue; /* outside the tree: the DOFs do not move it */
+                for (int v = e[s]; v >= 0 && stamp[v] != i + 1; v = t->up[v]) {
+                    stamp[v] = i + 1;
+                    count[v] = 0;
+                    touch[n_touch++] = v;
+                }
+                count[e[s]]++;
+            }
+        }
+        /* children (larger indices) before parents, for the subtree sums */
+        for (int a = first + 1; a < n_touch; a++)
+            for (int b = a; b > first && touch[b - 1] < touch[b]; b--) {
+                int tmp = touch[b];
+                touch[b] = touch[b - 1];
+                touch[b - 1] = tmp;
+            }
+        for (int q = first; q < n_touch; q++)
+            if (t->up[touch[q]] >= 0) count[t->up[touch[q]]] += count[touch[q]];
+        /* a body whose subtree holds every end moves the whole path rigidly: no rate; the
+         * others' DOFs carry the row (ascending: the bodies descend, and so do their DOFs) */
+        int from = n_nz;
+        for (int q = first; q < n_touch; q++) {
+            int b = touch[q];
+            if (count[b] == ends) continue;
+            for (int k = t->last_dof[b]; k >= 0 && t->dof_body[k] == b; k = t->dof_parent[k]) nz[n_nz++] = k;
+        }
+        for (int l = from, r = n_nz - 1; l < r; l++, r--) {
+            int tmp = nz[l];
+            nz[l] = nz[r];
+            nz[r] = tmp;
+        }
+    }
+    t->mtouch_first[nm] = n_touch;
+    t->mnz_first[nm] = n_nz;
+    free(count);
+    free(stamp);
+    t->mtouch = touch;
+    t->mnz = nz;
+    t->mJ = malloc(sizeof(double) * (n_nz ? (size_t)n_nz : 1));
+    return t->mJ ? 0 : sim_fail(d, "out of memory");
+}
+
+/* Adds the unit tension's wrench about O at point p to body's slot, `sign` +1 at a segment's end. */
+static void add_end(damping_tree *t, int body, const double *p, const double e[3], double sign)
 {
     double *w = t->mW + 6 * body, r[3], rxe[3];
-    for (int i = 0; i < 3; i++) r[i] = p[i] - O[i];
+    for (int i = 0; i < 3; i++) r[i] = p[i] - t->O[i];
     occ_cross(r, e, rxe);
     for (int i = 0; i < 3; i++) w[i] += sign * rxe[i], w[3 + i] += sign * e[i];
 }
 
-/* J of muscle i over the tree DOFs (dense row mJ, its nonzero DOFs ascending in mnz). */
+/* J of muscle i over its DOFs (mJ at the muscle's mnz slots): the unit tension's wrenches,
+ * summed over subtrees, against each DOF's motion vector. */
 static void path_jacobian(occ_data *d, int i)
 {
     damping_tree *t = &d->dt;
     const occ_model_muscle *mm = &d->model->muscles[i];
     const double *vp = d->via_pos + 3 * d->via_first[i];
-    double *J = t->mJ + (size_t)i * t->n_dof;
-    int *nz = t->mnz + (size_t)i * t->n_dof, ends = 0, touched = 0;
-    for (int a = 0; a < t->mnz_n[i]; a++) J[nz[a]] = 0; /* the row is kept zero between uses */
-    t->mnz_n[i] = 0;
-    if (++t->mvisit == 0) { /* the visit stamp wrapped: forget every stamp */
-        memset(t->mstamp, 0, sizeof(unsigned) * (size_t)d->model->n_bodies);
-        t->mvisit = 1;
-    }
-    /* the ends' wrenches on their bodies, and the bodies on the paths from them up to the
-     * tree's top */
+    const int *touch = t->mtouch + t->mtouch_first[i];
+    int n_touch = t->mtouch_first[i + 1] - t->mtouch_first[i];
+    for (int q = 0; q < n_touch; q++) memset(t->mW + 6 * touch[q], 0, 6 * sizeof(double));
     for (int k = 1; k < mm->n_via; k++) {
         int a = mm->via[k - 1].body, b = mm->via[k].body;
         if (a == b) continue;
         double e[3];
         occ_path_segment(vp + 3 * (k - 1), vp + 3 * k, e);
-        int end_body[2] = {a, b};
-        const double *end_pos[2] = {vp + 3 * (k - 1), vp + 3 * k};
-        for (int s = 0; s < 2; s++) {
-            ends++;
-            int u = end_body[s];
-            if (t->base[u] == -2) continue; /* outside the tree: the DOFs do not move it */
-            for (int v = u; v >= 0 && t->mstamp[v] != t->mvisit; v = t->up[v]) {
-                t->mstamp[v] = t->mvisit;
-                t->mcount[v] = 0;
-                memset(t->mW + 6 * v, 0, 6 * sizeof(double));
-                t->mtouched[touched++] = v;
-            }
-            t->mcount[u]++;
-            add_end(t, u, end_pos[s], e, s ? 1 : -1, t->O);
-        }
+        if (t->base[a] != -2) add_end(t, a, vp + 3 * (k - 1), e, -1);
+        if (t->base[b] != -2) add_end(t, b, vp + 3 * k, e, 1);
     }
-    /* subtree sums: children (larger indices) before parents */
-    for (int a = 1; a < touched; a++)
-        for (int b = a; b > 0 && t->mtouched[b - 1] < t->mtouched[b]; b--) {
-            int tmp = t->mtouched[b];
-            t->mtouched[b] = t->mtouched[b - 1];
-            t->mtouched[b - 1] = tmp;
-        }
-    for (int q = 0; q < touched; q++) {
-        int b = t->mtouched[q], p = t->up[b];
+    for (int q = 0; q < n_touch; q++) {
+        int b = touch[q], p = t->up[b];
         if (p < 0) continue;
-        t->mcount[p] += t->mcount[b];
         for (int c = 0; c < 6; c++) t->mW[6 * p + c] += t->mW[6 * b + c];
     }
-    /* a body whose subtree holds every end moves the whole path rigidly: no rate. The bodies
-     * go in descending order and so do their DOFs: nz is filled from its end */
-    int n_nz = 0;
-    for (int q = 0; q < touched; q++) {
-        int b = t->mtouched[q];
-        if (t->mcount[b] == ends) continue;
-        for (int k = t->last_dof[b]; k >= 0 && t->dof_body[k] == b; k = t->dof_parent[k]) n_nz++;
+    double *J = t->mJ + t->mnz_first[i];
+    const int *nz = t->mnz + t->mnz_first[i];
+    for (int a = 0; a < t->mnz_first[i + 1] - t->mnz_first[i]; a++) {
+        int k = nz[a];
+        const double *s = t->s + 6 * k, *w = t->mW + 6 * t->dof_body[k];
+        J[a] = s[0] * w[0] + s[1] * w[1] + s[2] * w[2] + s[3] * w[3] + s[4] * w[4] + s[5] * w[5];
     }
-    int at = n_nz;
-    for (int q = 0; q < touched; q++) {
-        int b = t->mtouched[q];
-        if (t->mcount[b] == ends) continue;
-        const double *w = t->mW + 6 * b;
-        for (int k = t->last_dof[b]; k >= 0 && t->dof_body[k] == b; k = t->dof_parent[k]) {
-            const double *s = t->s + 6 * k;
-            J[k] = s[0] * w[0] + s[1] * w[1] + s[2] * w[2] + s[3] * w[3] + s[4] * w[4] + s[5] * w[5];
-            nz[--at] = k;
-        }
-    }
-    t->mnz_n[i] = n_nz;
 }
 
-/* J . v over the muscle's nonzero DOFs. */
+/* J . v over the muscle's DOFs. */
 static double row_times(const damping_tree *t, int i, const double *v)
 {
-    const double *J = t->mJ + (size_t)i * t->n_dof;
-    const int *nz = t->mnz + (size_t)i * t->n_dof;
+    const double *J = t->mJ + t->mnz_first[i];
+    const int *nz = t->mnz + t->mnz_first[i];
     double sum = 0;
-    for (int a = 0; a < t->mnz_n[i]; a++) sum += J[nz[a]] * v[nz[a]];
+    for (int a = 0; a < t->mnz_first[i + 1] - t->mnz_first[i]; a++) sum += J[a] * v[nz[a]];
     return sum;
 }
 
@@ -125,33 +153,31 @@ int sim_muscle_damping_assemble(occ_data *d, double h)
     int any = 0;
     if (d->def.muscles_off) return 0;
     for (int i = 0; i < d->model->n_muscles; i++) {
-        t->mb[i] = damping_slope(d, i);
-        if (t->mb[i] > 0) path_jacobian(d, i);
-        if (t->mb[i] == 0 || t->mnz_n[i] == 0) {
-            t->mb[i] = 0;
-            continue;
-        }
+        int n_nz = t->mnz_first[i + 1] - t->mnz_first[i];
+        t->mb[i] = n_nz > 0 ? damping_slope(d, i) : 0;
+        if (!(t->mb[i] > 0)) continue;
         any = 1;
+        path_jacobian(d, i);
         t->mJu[i] = row_times(t, i, t->u_now);
-        const double *J = t->mJ + (size_t)i * t->n_dof;
-        const int *nz = t->mnz + (size_t)i * t->n_dof;
+        const double *J = t->mJ + t->mnz_first[i];
+        const int *nz = t->mnz + t->mnz_first[i];
         double hb = h * t->mb[i];
-        /* h b J J^T into the packed lower triangle: each nonzero DOF k against its ancestors
-         * (nearest first, descending) among the nonzero ones (ascending) */
-        for (int a = 0; a < t->mnz_n[i]; a++) {
+        /* h b J J^T into the packed lower triangle: each DOF k of the row against its ancestors
+         * (nearest first, descending) among the row's (ascending) */
+        for (int a = 0; a < n_nz; a++) {
             int k = nz[a];
-            double hbJ = hb * J[k];
-            t->diag[k] += hbJ * J[k];
+            double hbJ = hb * J[a];
+            t->diag[k] += hbJ * J[a];
             int q = t->anc_first[k], q_end = t->anc_first[k + 1];
             if (t->anc_chain[k]) {
                 /* ancestors k-1, k-2, ...: DOF j sits at q + k - 1 - j */
                 double *row = t->Lp + q + k - 1;
-                for (int c = a - 1; c >= 0; c--) row[-nz[c]] += hbJ * J[nz[c]];
+                for (int c = a - 1; c >= 0; c--) row[-nz[c]] += hbJ * J[c];
                 continue;
             }
             for (int c = a - 1; c >= 0; c--) {
                 while (q < q_end && t->anc[q] > nz[c]) q++;
-                if (q < q_end && t->anc[q] == nz[c]) t->Lp[q] += hbJ * J[nz[c]];
+                if (q < q_end && t->anc[q] == nz[c]) t->Lp[q] += hbJ * J[c];
             }
         }
     }
@@ -160,9 +186,9 @@ int sim_muscle_damping_assemble(occ_data *d, double h)
 
 static void add_row(const damping_tree *t, int i, double factor, double *y)
 {
-    const double *J = t->mJ + (size_t)i * t->n_dof;
-    const int *nz = t->mnz + (size_t)i * t->n_dof;
-    for (int a = 0; a < t->mnz_n[i]; a++) y[nz[a]] += factor * J[nz[a]];
+    const double *J = t->mJ + t->mnz_first[i];
+    const int *nz = t->mnz + t->mnz_first[i];
+    for (int a = 0; a < t->mnz_first[i + 1] - t->mnz_first[i]; a++) y[nz[a]] += factor * J[a];
 }
 
 void sim_muscle_damping_rhs(occ_data *d, double h, double *rhs)

@@ -57,13 +57,13 @@ typedef struct damping_tree {
     double *x_pred;       /* per DOF: the predicted end-of-step velocity the damping used */
     double *r;            /* per DOF: the correction's u - x */
     double *u_now;        /* per DOF: the rate at the start of the step (muscles only) */
-    /* muscle_damping.c: per muscle the fibre-damping slope b (N s/m, 0: none this step), its
-     * path rate row J over the DOFs (dense, n_dof each) and that row's nonzero DOFs */
-    double *mb, *mJ, *mJu; /* mJu: J u_now, the path rate the rows give now */
-    int *mnz, *mnz_n;
+    /* muscle_damping.c: per muscle its velocity slope b (N s/m, 0: none this step), J u_now,
+     * and (fixed by the layout) the DOFs its path rate row J covers, mnz[mnz_first[i]..
+     * mnz_first[i+1]) ascending, with J packed alike in mJ, and the bodies its subtree sums
+     * visit, mtouch[mtouch_first[i]..], children first */
+    double *mb, *mJu, *mJ;
+    int *mnz, *mnz_first, *mtouch, *mtouch_first;
     double *mW;           /* per body: the unit tension's wrench summed over its subtree, 6 */
-    unsigned *mstamp, mvisit; /* per body: the visit that last reset it; the current visit */
-    int *mcount, *mtouched; /* per body: path ends below it; the bodies of this visit */
     double O[3];          /* reference point of this step's motion vectors and inertias */
     int applied;          /* damping forces were applied this step: correct after it */
     int *anc, *anc_first; /* per DOF: its ancestor DOFs, nearest first: anc[anc_first[k]..anc_first[k+1]) */
@@ -138,6 +138,7 @@ double sim_damping_rate(const occ_data *d, int k);
  * muscle took part (u_now set first); rhs adds h b J (J u_now); apply puts the tension
  * b J (x - u_now) on each path;
  * times adds sum b J (J r) to y. */
+int sim_muscle_damping_layout(occ_data *d);
 int sim_muscle_damping_assemble(occ_data *d, double h);
 void sim_muscle_damping_rhs(occ_data *d, double h, double *rhs);
 void sim_muscle_damping_apply(occ_data *d, const double *x);
