@@ -35,6 +35,8 @@ void sim_damping_free(damping_tree *t)
 {
     free(t->joint_dof);
     free(t->joint_explicit);
+    free(t->stiff);
+    free(t->kind);
     free(t->cluster);
     free(t->up);
     free(t->dof_body);
@@ -142,75 +144,132 @@ static int joint_is_stiff(const occ_data *d, int j)
     return 0;
 }
 
+enum { NONE, ROOT, STIFF, FIXED }; /* how a body belongs to a tree (damping_tree.kind) */
+
+/* Which joints are stiff (joint-space) and which explicit; each body's rigid cluster; the
+ * trees' members in body order (parents first, so that every DOF's parent has a smaller
+ * index): through a stiff joint, as a tree's free root, or fixed to a member. A tree hangs
+ * from the rigid cluster (bodies joined by fixed joints) of its first stiff joint's parent: a
+ * free cluster is the tree's root with 6 DOFs, a kinematic parent its prescribed base.
+ * Returns the number of DOFs. */
+static int mark_members(occ_data *d)
+{
+    const occ_model *m = d->model;
+    damping_tree *t = &d->dt;
+    int n = 0;
+    for (int j = 0; j < m->n_joints; j++) {
+        const occ_joint *jt = &m->joints[j];
+        t->joint_dof[j] = -1;
+        if (!sim_is_free(d, jt->child)) continue;
+        t->stiff[j] = (unsigned char)joint_is_stiff(d, j);
+        t->joint_explicit[j] = (unsigned char)(!t->stiff[j] && joint_has_tree_damping(jt));
+    }
+    for (int b = 0; b < m->n_bodies; b++) {
+        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
+        t->cluster[b] = j >= 0 && m->joints[j].kind == OCC_JOINTKIND_FIXED && sim_is_free(d, p) ? t->cluster[p] : b;
+    }
+    for (int j = 0; j < m->n_joints; j++)
+        if (t->stiff[j] && sim_is_free(d, m->joints[j].parent)) t->kind[t->cluster[m->joints[j].parent]] = ROOT;
+    for (int b = 0; b < m->n_bodies; b++) {
+        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
+        int root = t->kind[b] == ROOT;
+        t->kind[b] = NONE;
+        t->base[b] = -2;
+        if (!sim_is_free(d, b)) continue;
+        if (j >= 0 && t->stiff[j]) {
+            t->kind[b] = STIFF;
+            n += joint_mobilities(&m->joints[j]);
+            t->base[b] = t->base[p] == -2 ? p : t->base[p]; /* a parent outside is kinematic */
+        } else if (root) {
+            t->kind[b] = ROOT;
+            n += 6;
+            t->base[b] = -1;
+        } else if (j >= 0 && m->joints[j].kind == OCC_JOINTKIND_FIXED && t->base[p] != -2) {
+            t->kind[b] = FIXED;
+            t->base[b] = t->base[p];
+        }
+    }
+    return n;
+}
+
+/* DOFs in body order: each member's, after its parent's. */
+static void number_dofs(occ_data *d)
+{
+    const occ_model *m = d->model;
+    damping_tree *t = &d->dt;
+    int k = 0;
+    for (int b = 0; b < m->n_bodies; b++) {
+        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
+        int kind = t->kind[b];
+        t->last_dof[b] = -1;
+        t->up[b] = kind != NONE && kind != ROOT && p >= 0 && t->kind[p] != NONE ? p : -1;
+        if (kind == NONE) continue;
+        int prev = t->up[b] >= 0 ? t->last_dof[p] : -1;
+        int count = kind == ROOT ? 6 : kind == STIFF ? joint_mobilities(&m->joints[j]) : 0;
+        if (kind == STIFF && count > 0) t->joint_dof[j] = k;
+        for (int i = 0; i < count; i++, k++) {
+            t->dof_parent[k] = prev;
+            t->dof_joint[k] = kind == ROOT ? -1 : j;
+            t->dof_body[k] = b;
+            /* a free root: translations first, then rotations about its COM */
+            t->dof_rot[k] = kind == ROOT ? i >= 3 : i < 3 && m->joints[j].kind != OCC_JOINTKIND_PRISMATIC;
+            t->dof_axis[k] = (unsigned char)(i % 3);
+            prev = k;
+        }
+        t->last_dof[b] = prev;
+    }
+}
+
+/* Each DOF's ancestors as one list (nearest first): the factorisation's loops run over
+ * independent indices instead of chasing parents. */
+static int ancestor_lists(occ_data *d)
+{
+    damping_tree *t = &d->dt;
+    int n = t->n_dof, total = 0;
+    for (int k = 0; k < n; k++) {
+        t->anc_first[k] = total;
+        for (int i = t->dof_parent[k]; i >= 0; i = t->dof_parent[i]) total++;
+    }
+    t->anc_first[n] = total;
+    t->anc = malloc(sizeof(int) * (total ? (size_t)total : 1));
+    t->Lp = malloc(sizeof(double) * (total ? (size_t)total : 1));
+    t->anc_chain = malloc(n ? (size_t)n : 1);
+    if (!t->anc || !t->Lp || !t->anc_chain) return sim_fail(d, "out of memory");
+    for (int k = 0; k < n; k++) {
+        int *a = t->anc + t->anc_first[k], len = 0;
+        t->anc_chain[k] = 1;
+        for (int i = t->dof_parent[k]; i >= 0; i = t->dof_parent[i], len++) {
+            *a++ = i;
+            t->anc_chain[k] &= i == k - 1 - len;
+        }
+    }
+    return 0;
+}
+
 int sim_damping_layout(occ_data *d)
 {
     const occ_model *m = d->model;
     damping_tree *t = &d->dt;
-    int nb = m->n_bodies, nj = m->n_joints;
+    int nb = m->n_bodies;
     sim_damping_free(t);
     for (int b = 0; b < nb; b++) {
         int j = m->bodies[b].parent_joint;
         if (j >= 0 && m->joints[j].parent >= b)
             return sim_fail(d, "joint-space damping: body '%s' comes before its parent", m->bodies[b].name);
     }
-    size_t nbb = nb ? (size_t)nb : 1;
-    t->joint_dof = malloc(sizeof(int) * (nj ? nj : 1));
-    t->joint_explicit = calloc(nj ? nj : 1, 1);
+    size_t nbb = nb ? (size_t)nb : 1, njj = m->n_joints ? (size_t)m->n_joints : 1;
+    t->joint_dof = malloc(sizeof(int) * njj);
+    t->joint_explicit = calloc(njj, 1);
+    t->stiff = calloc(njj, 1);
+    t->kind = calloc(nbb, 1);
     t->base = malloc(sizeof(int) * nbb);
     t->last_dof = malloc(sizeof(int) * nbb);
     t->cluster = malloc(sizeof(int) * nbb);
     t->up = malloc(sizeof(int) * nbb);
-    unsigned char *root = calloc(nbb, 1), *stiff = calloc(nj ? nj : 1, 1);
-    if (!t->joint_dof || !t->joint_explicit || !t->base || !t->last_dof || !t->cluster || !t->up || !root || !stiff) {
-        free(root);
-        free(stiff);
+    if (!t->joint_dof || !t->joint_explicit || !t->stiff || !t->kind || !t->base || !t->last_dof || !t->cluster || !t->up)
         return sim_fail(d, "out of memory");
-    }
-    /* stiff joints join trees; the others' damping is explicit. A tree hangs from the rigid
-     * cluster (bodies joined by fixed joints) of its first stiff joint's parent: a free cluster
-     * is the tree's root with 6 DOFs, a kinematic parent its prescribed base */
-    for (int j = 0; j < nj; j++) {
-        const occ_joint *jt = &m->joints[j];
-        t->joint_dof[j] = -1;
-        if (!sim_is_free(d, jt->child)) continue;
-        stiff[j] = (unsigned char)joint_is_stiff(d, j);
-        t->joint_explicit[j] = (unsigned char)(!stiff[j] && joint_has_tree_damping(jt));
-    }
-    for (int b = 0; b < nb; b++) {
-        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
-        t->cluster[b] = j >= 0 && m->joints[j].kind == OCC_JOINTKIND_FIXED && sim_is_free(d, p) ? t->cluster[p] : b;
-    }
-    for (int j = 0; j < nj; j++)
-        if (stiff[j] && sim_is_free(d, m->joints[j].parent)) root[t->cluster[m->joints[j].parent]] = 1;
-    /* members in body order (parents first), so that every DOF's parent has a smaller index:
-     * through a stiff joint, as a tree's free root, or fixed to a member */
-    enum { NONE, ROOT, STIFF, FIXED };
-    unsigned char *kind = calloc(nbb, 1);
-    if (!kind) {
-        free(root);
-        free(stiff);
-        return sim_fail(d, "out of memory");
-    }
-    int n = 0;
-    for (int b = 0; b < nb; b++) {
-        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
-        t->base[b] = -2;
-        if (!sim_is_free(d, b)) continue;
-        if (j >= 0 && stiff[j]) {
-            kind[b] = STIFF;
-            n += joint_mobilities(&m->joints[j]);
-            t->base[b] = t->base[p] == -2 ? p : t->base[p]; /* a parent outside is kinematic */
-        } else if (root[b]) {
-            kind[b] = ROOT;
-            n += 6;
-            t->base[b] = -1;
-        } else if (j >= 0 && m->joints[j].kind == OCC_JOINTKIND_FIXED && t->base[p] != -2) {
-            kind[b] = FIXED;
-            t->base[b] = t->base[p];
-        }
-    }
-    free(root);
-    size_t nn = n ? (size_t)n : 1;
+    int n = mark_members(d);
+    size_t nn = n ? (size_t)n : 1, nm = m->n_muscles ? (size_t)m->n_muscles : 1;
     t->dof_parent = malloc(sizeof(int) * nn);
     t->dof_joint = malloc(sizeof(int) * nn);
     t->dof_body = malloc(sizeof(int) * nn);
@@ -223,65 +282,21 @@ int sim_damping_layout(occ_data *d)
     t->x_pred = malloc(sizeof(double) * nn);
     t->r = malloc(sizeof(double) * nn);
     t->u_now = malloc(sizeof(double) * nn);
-    size_t nm = m->n_muscles ? (size_t)m->n_muscles : 1;
+    t->anc_first = malloc(sizeof(int) * (nn + 1));
     t->mb = calloc(nm, sizeof(double));
     t->mJu = calloc(nm, sizeof(double));
     t->mW = malloc(sizeof(double) * 6 * nbb);
-    t->anc_first = malloc(sizeof(int) * (nn + 1));
     t->body_inertia = malloc(sizeof(double) * 10 * nbb);
     t->pose = malloc(sizeof(double) * 12 * nbb);
     t->inert = malloc(sizeof(double) * 13 * nbb);
     t->W = malloc(sizeof(double) * 6 * nbb);
     if (!t->dof_parent || !t->dof_joint || !t->dof_body || !t->dof_rot || !t->dof_axis || !t->D || !t->s ||
-        !t->diag || !t->x || !t->x_pred || !t->r || !t->u_now || !t->mJu || !t->mb || !t->mW || !t->anc_first || !t->body_inertia || !t->pose || !t->inert || !t->W) {
-        free(kind);
-        free(stiff);
+        !t->diag || !t->x || !t->x_pred || !t->r || !t->u_now || !t->anc_first || !t->mb || !t->mJu || !t->mW ||
+        !t->body_inertia || !t->pose || !t->inert || !t->W)
         return sim_fail(d, "out of memory");
-    }
-    int k = 0;
-    for (int b = 0; b < nb; b++) {
-        int j = m->bodies[b].parent_joint, p = j >= 0 ? m->joints[j].parent : -1;
-        t->last_dof[b] = -1;
-        t->up[b] = kind[b] != NONE && kind[b] != ROOT && p >= 0 && kind[p] != NONE ? p : -1;
-        if (kind[b] == NONE) continue;
-        int prev = t->up[b] >= 0 ? t->last_dof[p] : -1;
-        int count = kind[b] == ROOT ? 6 : kind[b] == STIFF ? joint_mobilities(&m->joints[j]) : 0;
-        if (kind[b] == STIFF && count > 0) t->joint_dof[j] = k;
-        for (int i = 0; i < count; i++, k++) {
-            t->dof_parent[k] = prev;
-            t->dof_joint[k] = kind[b] == ROOT ? -1 : j;
-            t->dof_body[k] = b;
-            /* a free root: translations first, then rotations about its COM */
-            t->dof_rot[k] = kind[b] == ROOT ? i >= 3 : i < 3 && m->joints[j].kind != OCC_JOINTKIND_PRISMATIC;
-            t->dof_axis[k] = (unsigned char)(i % 3);
-            prev = k;
-        }
-        t->last_dof[b] = prev;
-    }
-    free(kind);
-    free(stiff);
     t->n_dof = n;
-    /* each DOF's ancestors as one list (nearest first): the factorisation's loops run over
-     * independent indices instead of chasing parents */
-    int total = 0;
-    for (k = 0; k < n; k++) {
-        t->anc_first[k] = total;
-        for (int i = t->dof_parent[k]; i >= 0; i = t->dof_parent[i]) total++;
-    }
-    t->anc_first[n] = total;
-    t->anc = malloc(sizeof(int) * (total ? (size_t)total : 1));
-    t->Lp = malloc(sizeof(double) * (total ? (size_t)total : 1));
-    if (!t->anc || !t->Lp) return sim_fail(d, "out of memory");
-    t->anc_chain = malloc(n ? (size_t)n : 1);
-    if (!t->anc_chain) return sim_fail(d, "out of memory");
-    for (k = 0; k < n; k++) {
-        int *a = t->anc + t->anc_first[k], len = 0;
-        t->anc_chain[k] = 1;
-        for (int i = t->dof_parent[k]; i >= 0; i = t->dof_parent[i], len++) {
-            *a++ = i;
-            t->anc_chain[k] &= i == k - 1 - len;
-        }
-    }
+    number_dofs(d);
+    if (ancestor_lists(d)) return 1;
     /* mass and inertia about the COM in body axes, as ODE holds them */
     for (int b = 0; b < nb; b++) {
         dMass ms;

@@ -43,6 +43,8 @@ typedef struct damping_tree {
     int n_dof;
     int *joint_dof;       /* per joint: its first DOF when it is stiff (damping.c), else -1 */
     unsigned char *joint_explicit; /* per joint: damping applied explicitly (not stiff) */
+    unsigned char *stiff; /* per joint: its damping is solved in joint space */
+    unsigned char *kind;  /* per body: not a member, a tree's free root, through a stiff joint, fixed */
     int *cluster;         /* per body: the top body of its rigid cluster (fixed joints) */
     int *up;              /* per body: its parent inside the same tree, -1 at a tree's top */
     int *dof_body;        /* per DOF: the body whose subtree it moves */
