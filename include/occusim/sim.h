@@ -70,7 +70,9 @@ int occ_data_set_joint_position(occ_data *data, int joint, const double *q, int 
  * dof[0..2] (m, world axes) from its initial position, and the body rotates about it by the
  * angles dof[3..5] about world x, y, z composed as R = Rz Rx Ry (rad) from its initial
  * orientation. NULL entries hold zero. The body becomes kinematic: it follows the motion
- * exactly, whatever the forces. */
+ * exactly, whatever the forces. Driving the root before the first step places it at once on
+ * its motion at t = 0 (with what is welded to it) and the other bodies after it by their
+ * joint coordinates, so that a constant offset is there from the start. */
 typedef struct occ_motion {
     const occ_signal *dof[6];
     double pivot[3];

@@ -34,7 +34,14 @@ int occ_data_drive(occ_data *d, int body, const occ_motion *motion)
     /* what is welded to the root moves as one rigid body with it */
     for (int b = 0; body == m->root && b < m->n_bodies; b++)
         if (d->welded[b]) drive_about(d, b, motion, pivot0);
-    return 0;
+    /* before the first step the root goes to its motion at t = 0 at once (a constant tilt is
+     * there when the controllers take their references), the others after it by their joint
+     * coordinates */
+    if (body != m->root || d->n_steps > 0) return 0;
+    for (int b = 0; b < m->n_bodies; b++)
+        if (d->driven[b].active) sim_drive_exact(d, b, 0);
+    sim_apply_posture(d);
+    return sim_update_joints(d) || sim_start_muscles(d);
 }
 
 /* Pose, velocity and acceleration of a driven body's COM at time t. */

@@ -103,7 +103,7 @@ static void joint_transform(const occ_joint *jt, const double *q, double R[9], d
 }
 
 /* Re-places every body from the root by forward kinematics with the stored coordinates. */
-static void apply_posture(occ_data *d)
+void sim_apply_posture(occ_data *d)
 {
     const occ_model *m = d->model;
     for (int b = 0; b < m->n_bodies; b++) {
@@ -140,7 +140,7 @@ int occ_data_set_joint_position(occ_data *d, int joint, const double *q, int n)
                         q[i], jt->lower, jt->upper);
         d->q[6 * joint + i] = q[i];
     }
-    apply_posture(d);
+    sim_apply_posture(d);
     return sim_update_joints(d) || sim_start_muscles(d);
 }
 

@@ -126,6 +126,9 @@ void sim_create_geoms(occ_data *d);
 void sim_create_joint(occ_data *d, int j);
 int sim_apply_passive(occ_data *d, int j, double h);
 int sim_update_joints(occ_data *d);
+/* Re-places every non-root body from the root by forward kinematics with the stored
+ * coordinates (zero velocities). */
+void sim_apply_posture(occ_data *d);
 
 /* damping.c: joint damping solved in joint space (occ_sim_def.ode_damping_rows = 0). */
 int sim_damping_layout(occ_data *d);

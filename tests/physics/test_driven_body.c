@@ -1,6 +1,7 @@
 /* test_driven_body.c - a kinematically driven base follows its prescribed motion exactly
  * (position, velocity, acceleration, rotation, angular velocity) and drags a jointed chain
- * with it, the joint anchors staying together. */
+ * with it, the joint anchors staying together; a constant tilt of the root is applied before
+ * the first step, with the chain placed after it. */
 #include <math.h>
 
 #include "check.h"
@@ -47,12 +48,13 @@ int main(void)
     CHECK(occ_data_drive(d, 0, &mo) == 0);
     double worst_pos = 0, worst_vel = 0, worst_acc = 0, worst_rot = 0, worst_w = 0, worst_gap = 0;
     const double origin[3] = {0, 0, 0}, anchor_sled[3] = {0, 0.3, 0};
+    occ_kinematics ka;
     for (int k = 0; k < 1000; k++) {
         CHECK(occ_step(m, d) == 0);
         double t = occ_data_time(d), x[3], r[3];
         occ_signal_eval(sx, t, x);
         occ_signal_eval(sr, t, r);
-        occ_kinematics ks, kh, ka;
+        occ_kinematics ks, kh;
         occ_data_point_kinematics(d, 0, origin, &ks);
         /* the pivot is the sled origin: it translates by x(t) only */
         worst_pos = fmax(worst_pos, fabs(ks.pos[0] - x[0]) + fabs(ks.pos[1]));
@@ -83,6 +85,30 @@ int main(void)
     printf("driven errors: pos %.1e vel %.1e acc %.1e rot %.1e angvel %.1e, joint gap %.2e m\n",
            worst_pos, worst_vel, worst_acc, worst_rot, worst_w, worst_gap);
     occ_data_free(d);
+
+    /* a constant tilt of the root is there before the first step: the sled at 0.3 rad about z
+     * at once, the head after it with its joint coordinates kept (to rounding, 1e-12) */
+    occ_signal_def tilt = occ_signal_def_default();
+    tilt.kind = OCC_SIGNAL_CONSTANT;
+    tilt.amplitude = 0.3;
+    occ_signal *st = occ_signal_create(&tilt, "tilt", err, sizeof err);
+    d = occ_data_create(m, &def, err, sizeof err);
+    const double q[3] = {0.1, 0.05, 0.2};
+    CHECK(st && d && occ_data_set_joint_position(d, 0, q, 3) == 0);
+    occ_motion tm = {{NULL, NULL, NULL, NULL, NULL, st}, {0, 0, 0}};
+    CHECK(occ_data_drive(d, 0, &tm) == 0);
+    occ_kinematics ks, kh;
+    occ_data_point_kinematics(d, 0, origin, &ks);
+    occ_data_point_kinematics(d, 1, origin, &kh);
+    CHECK(fabs(atan2(ks.rot[3], ks.rot[0]) - 0.3) < 1e-12 && fabs(ks.rot[8] - 1) < 1e-12);
+    for (int i = 0; i < 3; i++) CHECK(fabs(occ_data_joint_q(d, 0)[i] - q[i]) < 1e-12);
+    /* the head's origin sits on the tilted sled's joint point (0, 0.3, 0) */
+    occ_data_point_kinematics(d, 0, anchor_sled, &ka);
+    double gap = 0;
+    for (int i = 0; i < 3; i++) gap += (ka.pos[i] - kh.pos[i]) * (ka.pos[i] - kh.pos[i]);
+    CHECK(sqrt(gap) < 1e-12);
+    occ_data_free(d);
+    occ_signal_free(st);
     occ_signal_free(sx);
     occ_signal_free(sr);
     occ_model_free(m);
