@@ -320,7 +320,9 @@ typedef struct occ_synergy_info {
 } occ_synergy_info;
 
 /* Compute the synergies of a chain at the data's current state. The caller frees with
- * occ_synergy_info_free. 0 or non-zero with err. */
+ * occ_synergy_info_free. 0 or non-zero with err. This and occ_balance_activation remember
+ * their last results per process (src/control/setup_memo.h): the same model, chain and state
+ * again gives a copy of the same numbers without the NLopt solves. */
 int occ_synergy_compute(const occ_model *model, const occ_data *data, const occ_chain_def *chain,
                         occ_synergy_info *out, char *err, size_t errlen);
 void occ_synergy_info_free(occ_synergy_info *info);

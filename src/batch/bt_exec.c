@@ -12,6 +12,7 @@
 typedef struct bt_model_entry {
     char *path;       /* realpath */
     occ_model *model; /* NULL: it did not load here; the case loads it and reports why */
+    int warmed;       /* a first case's set-up ran in this process (bt_models_warm) */
 } bt_model_entry;
 
 struct bt_models {
@@ -55,7 +56,29 @@ void bt_models_preload(bt_models *m, const char *path)
     bt_model_entry *e = &m->e[m->n];
     if (!(e->path = strdup(real))) return;
     e->model = occ_model_load(real, err, sizeof err);
+    e->warmed = 0;
     m->n++;
+}
+
+void bt_models_warm(bt_models *m, const bt_job *job)
+{
+    char real[PATH_MAX], final[BT_PATH], tmp[BT_PATH], dir[BT_PATH + 8], msg[1024];
+    bt_model_entry *e = find(m, job->model_path, real);
+    if (!e || !e->model || e->warmed) return;
+    e->warmed = 1;
+    occ_scenario *sc = occ_scenario_load_with(job->scenario, job->ov, job->n_ov, msg, sizeof msg);
+    if (!sc || sc->seat.present) {
+        occ_scenario_free(sc);
+        return;
+    }
+    /* its settling and one step: what the controllers set up is then remembered here
+     * (src/control/setup_memo.h), and every child forked after it starts with that */
+    sc->duration = sc->sim.step;
+    bt_job_dirs(job, final, tmp, sizeof final);
+    snprintf(dir, sizeof dir, "%s.warm", tmp);
+    occ_run_with_model(sc, e->model, dir, NULL, NULL, NULL, msg, sizeof msg);
+    bt_rm_rf(dir);
+    occ_scenario_free(sc);
 }
 
 static occ_case_status status_of_exit(int code)

@@ -68,6 +68,10 @@ bt_models *bt_models_create(void);
 void bt_models_free(bt_models *m);
 /* Loads the model at path unless it is loaded or failed before (a failure is left to the case). */
 void bt_models_preload(bt_models *m, const char *path);
+/* Once per loaded model, in the parent: runs a job's settling and first step (output removed)
+ * so that the controllers' set-up solves are remembered (src/control/setup_memo.h) and the
+ * children forked after it reuse them. Failures are left to the case. */
+void bt_models_warm(bt_models *m, const bt_job *job);
 
 /* In the child: runs the job into its folder (models may be NULL: it loads its own); the exit
  * status (0 ok, 1 failed, 2 bad). */

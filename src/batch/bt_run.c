@@ -81,6 +81,7 @@ static void local_before(int i, void *user)
 {
     const local_ctx *x = user;
     bt_models_preload(x->b->models, x->b->jobs[x->todo[i]].model_path);
+    bt_models_warm(x->b->models, &x->b->jobs[x->todo[i]]);
 }
 
 static void local_done(int i, const rp_task_result *r, void *user)

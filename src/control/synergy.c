@@ -7,6 +7,7 @@
 #include "control/chain.h"
 #include "control/control_internal.h"
 #include "control/qp.h"
+#include "control/setup_memo.h"
 #include "math/rot.h"
 
 /* Unit moment command of each direction (occ_direction order). */
@@ -143,8 +144,8 @@ static int translation_patterns(const occ_model *m, const occ_data *d, const occ
     return bad;
 }
 
-int occ_synergy_compute(const occ_model *m, const occ_data *d, const occ_chain_def *def,
-                        occ_synergy_info *s, char *err, size_t errlen)
+static int synergy_compute(const occ_model *m, const occ_data *d, const occ_chain_def *def,
+                           occ_synergy_info *s, char *err, size_t errlen)
 {
     occ_chain c;
     if (!occ_chain_resolve(m, def, &c, err, errlen)) return 1;
@@ -200,6 +201,16 @@ int occ_synergy_compute(const occ_model *m, const occ_data *d, const occ_chain_d
     return 0;
 }
 
+int occ_synergy_compute(const occ_model *m, const occ_data *d, const occ_chain_def *def,
+                        occ_synergy_info *s, char *err, size_t errlen)
+{
+    uint64_t key = ctrl_memo_key(m, d, def, 0);
+    if (ctrl_memo_synergy_get(key, s)) return 0;
+    int rc = synergy_compute(m, d, def, s, err, errlen);
+    if (rc == 0) ctrl_memo_synergy_put(key, s);
+    return rc;
+}
+
 /* The per-joint equilibrium rows (3 per joint): A a = b; rows no muscle crosses are dropped
  * (their imbalance, if any, is added to *unbalanced). */
 static int balance_rows(const occ_model *m, const occ_data *d, const occ_chain *c, const double *gain,
@@ -237,8 +248,8 @@ static int balance_rows(const occ_model *m, const occ_data *d, const occ_chain *
     return rows;
 }
 
-int occ_balance_activation(const occ_model *m, const occ_data *d, const occ_chain_def *def, double *a,
-                           double *residual, occ_qp_report *report, char *err, size_t errlen)
+static int balance_activation(const occ_model *m, const occ_data *d, const occ_chain_def *def, double *a,
+                              double *residual, occ_qp_report *report, char *err, size_t errlen)
 {
     occ_chain c;
     if (!occ_chain_resolve(m, def, &c, err, errlen)) return 1;
@@ -293,4 +304,19 @@ out:
     free(hi);
     free(R);
     return status;
+}
+
+int occ_balance_activation(const occ_model *m, const occ_data *d, const occ_chain_def *def, double *a,
+                           double *residual, occ_qp_report *report, char *err, size_t errlen)
+{
+    uint64_t key = ctrl_memo_key(m, d, def, 1);
+    if (ctrl_memo_balance_get(key, m->n_muscles, a, residual, report)) return 0;
+    double res;
+    occ_qp_report rep;
+    int rc = balance_activation(m, d, def, a, &res, &rep, err, errlen);
+    if (rc) return rc;
+    ctrl_memo_balance_put(key, m->n_muscles, a, res, &rep);
+    if (residual) *residual = res;
+    if (report) *report = rep;
+    return 0;
 }

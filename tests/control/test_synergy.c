@@ -388,8 +388,57 @@ static void test_start_in_balance(void)
     occ_model_free(m);
 }
 
+/* The set-up memo (src/control/setup_memo.c): computing again at the same state gives the same
+ * bits; at another posture the answer is computed anew (it differs); back at the first state,
+ * the first answer again. Balance activation alike. */
+static int same_synergy(const occ_synergy_info *a, const occ_synergy_info *b)
+{
+    size_t sz = sizeof(double) * (size_t)a->n_muscles;
+    int same = a->n_muscles == b->n_muscles && memcmp(a->moment, b->moment, 3 * sz) == 0 &&
+               memcmp(a->postural, b->postural, sz) == 0 && memcmp(a->cocontraction, b->cocontraction, sz) == 0;
+    for (int k = 0; k < OCC_DIR_COUNT; k++) same &= memcmp(a->pattern[k], b->pattern[k], sz) == 0;
+    return same;
+}
+
+static void test_memo(void)
+{
+    occ_model *m = occ_model_load("models/neck_m50.urdf", err, sizeof err);
+    CHECK(m != NULL);
+    if (!m) return;
+    occ_sim_def def = occ_sim_def_default();
+    occ_data *d = occ_data_create(m, &def, err, sizeof err);
+    occ_chain_def ch = {"head", ""};
+    int n = m->n_muscles, j = occ_model_joint(m, "C4-C5");
+    occ_synergy_info a, b, c;
+    double *ba = calloc((size_t)n, sizeof(double)), *bb = calloc((size_t)n, sizeof(double));
+    double *bc = calloc((size_t)n, sizeof(double)), ra, rb, rc;
+    CHECK(ba && bb && bc && j >= 0);
+    CHECK(occ_synergy_compute(m, d, &ch, &a, err, sizeof err) == 0);
+    CHECK(occ_balance_activation(m, d, &ch, ba, &ra, NULL, err, sizeof err) == 0);
+    const double q1[3] = {0, 0, 0.05}, q0[3] = {0, 0, 0};
+    CHECK(occ_data_set_joint_position(d, j, q1, 3) == 0);
+    CHECK(occ_synergy_compute(m, d, &ch, &b, err, sizeof err) == 0);
+    CHECK(occ_balance_activation(m, d, &ch, bb, &rb, NULL, err, sizeof err) == 0);
+    CHECK(!same_synergy(&a, &b));
+    CHECK(memcmp(ba, bb, sizeof(double) * (size_t)n) != 0);
+    CHECK(occ_data_set_joint_position(d, j, q0, 3) == 0);
+    CHECK(occ_synergy_compute(m, d, &ch, &c, err, sizeof err) == 0);
+    CHECK(occ_balance_activation(m, d, &ch, bc, &rc, NULL, err, sizeof err) == 0);
+    CHECK(same_synergy(&a, &c));
+    CHECK(memcmp(ba, bc, sizeof(double) * (size_t)n) == 0 && ra == rc);
+    occ_synergy_info_free(&a);
+    occ_synergy_info_free(&b);
+    occ_synergy_info_free(&c);
+    free(ba);
+    free(bb);
+    free(bc);
+    occ_data_free(d);
+    occ_model_free(m);
+}
+
 int main(void)
 {
+    test_memo();
     test_symmetric();
     test_neck();
     test_start_in_balance();
