@@ -9,25 +9,16 @@
 #include "occusim/occusim.h"
 #include "scenario/override.h"
 #include "scenario/yaml_doc.h"
-
-uint64_t bt_fnv1a(uint64_t h, const void *data, size_t n)
-{
-    const unsigned char *p = data;
-    for (size_t i = 0; i < n; i++) {
-        h ^= p[i];
-        h *= 1099511628211ULL;
-    }
-    return h;
-}
+#include "util/fnv.h"
 
 /* A string and its terminating NUL, so that "ab"+"c" and "a"+"bc" differ. */
-static void feed_str(uint64_t *h, const char *s) { *h = bt_fnv1a(*h, s, strlen(s) + 1); }
+static void feed_str(uint64_t *h, const char *s) { *h = occ_fnv1a(*h, s, strlen(s) + 1); }
 
 static void feed_u64(uint64_t *h, uint64_t v)
 {
     unsigned char b[8];
     for (int i = 0; i < 8; i++) b[i] = (unsigned char)(v >> (8 * i)); /* the same on any byte order */
-    *h = bt_fnv1a(*h, b, sizeof b);
+    *h = occ_fnv1a(*h, b, sizeof b);
 }
 
 struct bt_files {
@@ -48,13 +39,13 @@ void bt_files_free(bt_files *f)
 
 static uint64_t hash_bytes(const char *path, int *ok)
 {
-    uint64_t h = BT_FNV_OFFSET;
+    uint64_t h = OCC_FNV_OFFSET;
     *ok = 0;
     FILE *fp = fopen(path, "rb");
     if (!fp) return 0;
     char buf[65536];
     size_t k;
-    while ((k = fread(buf, 1, sizeof buf, fp)) > 0) h = bt_fnv1a(h, buf, k);
+    while ((k = fread(buf, 1, sizeof buf, fp)) > 0) h = occ_fnv1a(h, buf, k);
     *ok = !ferror(fp);
     fclose(fp);
     return h;
@@ -119,7 +110,7 @@ static void walk_node(walk *w, yaml_document_t *doc, yaml_node_t *n)
 
 void bt_job_identify(bt_job *job, bt_files *files)
 {
-    walk w = {job->scenario, files, BT_FNV_OFFSET};
+    walk w = {job->scenario, files, OCC_FNV_OFFSET};
     feed_str(&w.h, "occusim batch case 1");
     feed_str(&w.h, occ_version());
     uint64_t sh;

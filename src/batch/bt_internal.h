@@ -39,10 +39,6 @@ void bt_files_free(bt_files *f);
  * error. */
 void bt_job_identify(bt_job *job, bt_files *files);
 
-/* 64-bit FNV-1a: start from BT_FNV_OFFSET, feed bytes. */
-#define BT_FNV_OFFSET 14695981039346656037ULL
-uint64_t bt_fnv1a(uint64_t h, const void *data, size_t n);
-
 /* ------------------------------------------------------------------ bt_folder.c */
 
 /* The folder OUT/cases/ID and its temporary twin OUT/cases/ID.tmp. */

@@ -11,6 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/fnv.h"
+
 enum { SLOTS = 4 };
 
 typedef struct slot {
@@ -25,34 +27,27 @@ typedef struct slot {
 static slot synergy_slots[SLOTS], balance_slots[SLOTS];
 static int synergy_next, balance_next;
 
-static uint64_t fnv(uint64_t h, const void *p, size_t n)
-{
-    const unsigned char *c = p;
-    for (size_t i = 0; i < n; i++) h = (h ^ c[i]) * 1099511628211ull;
-    return h;
-}
-
 uint64_t ctrl_memo_key(const occ_model *m, const occ_data *d, const occ_chain_def *chain, int what)
 {
-    uint64_t h = 1469598103934665603ull;
+    uint64_t h = OCC_FNV_OFFSET;
     uintptr_t mp = (uintptr_t)m;
-    h = fnv(h, &mp, sizeof mp);
-    h = fnv(h, &what, sizeof what);
-    h = fnv(h, chain->head, strlen(chain->head));
-    h = fnv(h, "/", 1);
-    h = fnv(h, chain->base, strlen(chain->base));
-    h = fnv(h, occ_data_gravity(d), 3 * sizeof(double));
+    h = occ_fnv1a(h, &mp, sizeof mp);
+    h = occ_fnv1a(h, &what, sizeof what);
+    h = occ_fnv1a(h, chain->head, strlen(chain->head));
+    h = occ_fnv1a(h, "/", 1);
+    h = occ_fnv1a(h, chain->base, strlen(chain->base));
+    h = occ_fnv1a(h, occ_data_gravity(d), 3 * sizeof(double));
     static const double origin[3] = {0, 0, 0};
     for (int b = 0; b < m->n_bodies; b++) {
         occ_kinematics k;
         occ_data_point_kinematics(d, b, origin, &k);
-        h = fnv(h, k.pos, sizeof k.pos);
-        h = fnv(h, k.rot, sizeof k.rot);
+        h = occ_fnv1a(h, k.pos, sizeof k.pos);
+        h = occ_fnv1a(h, k.rot, sizeof k.rot);
     }
     for (int i = 0; i < m->n_muscles; i++) {
         const occ_muscle_state *s = occ_data_muscle(d, i);
         double v[4] = {s->length, s->activation, s->fiber_length, s->out.force};
-        h = fnv(h, v, sizeof v);
+        h = occ_fnv1a(h, v, sizeof v);
     }
     return h;
 }
