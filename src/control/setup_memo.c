@@ -33,6 +33,9 @@ uint64_t ctrl_memo_key(const occ_model *m, const occ_data *d, const occ_chain_de
     uintptr_t mp = (uintptr_t)m;
     h = occ_fnv1a(h, &mp, sizeof mp);
     h = occ_fnv1a(h, &what, sizeof what);
+    h = occ_fnv1a(h, m->file, strlen(m->file) + 1); /* a model loaded where another one was */
+    h = occ_fnv1a(h, &m->n_bodies, sizeof m->n_bodies);
+    h = occ_fnv1a(h, &m->n_muscles, sizeof m->n_muscles);
     h = occ_fnv1a(h, chain->head, strlen(chain->head));
     h = occ_fnv1a(h, "/", 1);
     h = occ_fnv1a(h, chain->base, strlen(chain->base));

@@ -1,5 +1,5 @@
 /* setup_memo.h - per-process memo of the controllers' set-up problems (synergies and balance
- * activation), keyed by a 64-bit FNV-1a hash of the model (its address: one loaded model), the
+ * activation), keyed by a 64-bit FNV-1a hash of the model (its address, file and sizes), the
  * chain, the gravity, every body's pose and every muscle's length, activation, fibre length and
  * force. The last four results of each kind are kept; a hit is a deep copy of what the
  * computation returned. Not thread-safe (nothing in occusim is: ODE is not). */
