@@ -1,16 +1,19 @@
 /* damping.c - implicit joint damping solved in joint space instead of as ODE constraint rows.
  *
  * ODE's dense step costs the cube of its constraint rows; a damping row per damped joint axis
- * nearly doubles them. Here the damping of every joint inside a kinematic tree of free bodies
- * is made implicit with the tree's own joint-space inertia M (composite-rigid-body method,
- * about a reference point O): the end-of-step joint velocities x of implicit Euler solve
- *     (M + h D) x = S^T sum over the subtree of (momentum relative to the base + h wrench),
+ * nearly doubles them. Joints whose explicit damping would be inaccurate or unstable (h c / I
+ * above occ_sim_def.explicit_damping_limit) form trees; the others are damped explicitly
+ * (joints.c). For each tree, with its joint-space inertia M (composite-rigid-body method about
+ * a reference point O, at the poses predicted to the end of the step, which carries the
+ * velocity-product terms to O(h^2)), the end-of-step joint velocities x of implicit Euler solve
+ *     (M + h D) x = S^T sum over the subtree of (momentum - momentum with the base + h wrench),
  * with D the damping coefficients and S the joint motion vectors; the damping forces -D x are
  * then applied explicitly and ODE integrates the step. M is factorised as L^T D L along the
  * tree (Featherstone, Rigid Body Dynamics Algorithms, 2008, section 6.5), without fill-in,
- * stored packed along each DOF's ancestors.
- * The prediction leaves out the velocity-product terms and the hinge stops; both are small
- * over one step, and a stop only takes mobility away (the damping stays stable). */
+ * stored packed along each DOF's ancestors. What the prediction leaves out (constraint
+ * stabilisation, gyroscopic terms, a free base's own acceleration, the hinge stops) is taken
+ * out after ODE's step by the correction of sim_damping_correct. The muscles' velocity terms
+ * join the same solve (muscle_damping.c). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
