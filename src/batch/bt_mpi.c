@@ -130,6 +130,7 @@ static int refill(dispatch *d)
     while (!d->status && d->next < d->n_todo && rp_pool_idle(d->local)) {
         int i = d->todo[d->next];
         bt_models_preload(d->b->models, d->b->jobs[i].model_path);
+        bt_models_warm(d->b->models, &d->b->jobs[i]);
         if ((d->status = rp_pool_start(d->local, i, d->b->jobs[i].timeout, d->err, d->errlen))) break;
         d->next++, acted = 1;
     }
@@ -270,6 +271,7 @@ static void start_served(serve_ctx *x, rp_pool *pool, char *data, int len)
     }
     x->slot[slot] = s;
     bt_models_preload(x->models, s->job.model_path);
+    bt_models_warm(x->models, &s->job);
     if (rp_pool_start(pool, slot, s->job.timeout, err, sizeof err)) {
         send_result(s->index, OCC_CASE_CRASHED, err);
         free_served(s);
