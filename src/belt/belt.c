@@ -90,7 +90,7 @@ static int build(const occ_model *m, const occ_data *d, const occ_belt_def *def,
     b->law = def->law;
     b->damping = def->damping;
     double L, rate;
-    occ_path_eval_vias(d, b->via, b->n_via, &L, &rate, NULL);
+    occ_path_eval_vias(d, b->via, b->n_via, &L, &rate, NULL, NULL);
     if (!(L > 0))
         return fail(err, errlen, where, def->line, def->name, "the route has zero length at the initial posture");
     return rest_length(def, L, &b->rest_length, where, err, errlen);
@@ -99,7 +99,7 @@ static int build(const occ_model *m, const occ_data *d, const occ_belt_def *def,
 /* The belt at the current state; pos receives the route's world positions (3 per point). */
 static void evaluate(const occ_belt_set *s, const occ_belt *b, double *pos, occ_belt_state *out)
 {
-    occ_path_eval_vias(s->data, b->via, b->n_via, &out->length, &out->rate, pos);
+    occ_path_eval_vias(s->data, b->via, b->n_via, &out->length, &out->rate, pos, NULL);
     double elongation = out->length - b->rest_length;
     out->strain = elongation / b->rest_length;
     out->tension = 0;

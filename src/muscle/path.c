@@ -15,7 +15,7 @@ double occ_path_segment(const double a[3], const double b[3], double e[3])
 }
 
 void occ_path_eval_vias(const occ_data *d, const occ_via *via, int n_via, double *length, double *velocity,
-                        double *via_pos)
+                        double *via_pos, double *seg_dir)
 {
     double L = 0, v = 0, e[3], pa[3], va[3], pb[3], vb[3];
     occ_data_point_velocity(d, via[0].body, via[0].pos, pa, va);
@@ -24,6 +24,7 @@ void occ_path_eval_vias(const occ_data *d, const occ_via *via, int n_via, double
         occ_data_point_velocity(d, via[k].body, via[k].pos, pb, vb);
         if (via_pos) memcpy(via_pos + 3 * k, pb, sizeof pb);
         L += occ_path_segment(pa, pb, e);
+        if (seg_dir) memcpy(seg_dir + 3 * k, e, sizeof e);
         double dv[3] = {vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]};
         v += occ_dot(e, dv);
         memcpy(pa, pb, sizeof pa);
@@ -33,13 +34,15 @@ void occ_path_eval_vias(const occ_data *d, const occ_via *via, int n_via, double
     *velocity = v;
 }
 
-void occ_path_apply_vias(occ_data *d, const occ_via *via, int n_via, double tension, const double *via_pos)
+void occ_path_apply_dirs(occ_data *d, const occ_via *via, int n_via, double tension, const double *via_pos,
+                         const double *seg_dir)
 {
     double e[3];
     for (int k = 1; k < n_via; k++) {
         if (via[k].body == via[k - 1].body) continue; /* internal to one body */
         const double *pa = via_pos + 3 * (k - 1), *pb = via_pos + 3 * k;
-        occ_path_segment(pa, pb, e);
+        if (seg_dir) memcpy(e, seg_dir + 3 * k, sizeof e);
+        else occ_path_segment(pa, pb, e);
         double f[3] = {tension * e[0], tension * e[1], tension * e[2]};
         double g[3] = {-f[0], -f[1], -f[2]};
         occ_data_apply_force(d, via[k - 1].body, pa, f);
@@ -47,15 +50,21 @@ void occ_path_apply_vias(occ_data *d, const occ_via *via, int n_via, double tens
     }
 }
 
-void occ_path_eval(const occ_data *d, const occ_model_muscle *m, double *length, double *velocity,
-                   double *via_pos)
+void occ_path_apply_vias(occ_data *d, const occ_via *via, int n_via, double tension, const double *via_pos)
 {
-    occ_path_eval_vias(d, m->via, m->n_via, length, velocity, via_pos);
+    occ_path_apply_dirs(d, via, n_via, tension, via_pos, NULL);
 }
 
-void occ_path_apply(occ_data *d, const occ_model_muscle *m, double tension, const double *via_pos)
+void occ_path_eval(const occ_data *d, const occ_model_muscle *m, double *length, double *velocity,
+                   double *via_pos, double *seg_dir)
 {
-    occ_path_apply_vias(d, m->via, m->n_via, tension, via_pos);
+    occ_path_eval_vias(d, m->via, m->n_via, length, velocity, via_pos, seg_dir);
+}
+
+void occ_path_apply(occ_data *d, const occ_model_muscle *m, double tension, const double *via_pos,
+                    const double *seg_dir)
+{
+    occ_path_apply_dirs(d, m->via, m->n_via, tension, via_pos, seg_dir);
 }
 
 /* Whether body b is the joint's child or one of its descendants. */

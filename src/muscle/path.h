@@ -11,9 +11,10 @@
 double occ_path_segment(const double a[3], const double b[3], double e[3]);
 
 /* Length (m) and rate (m/s, positive lengthening) of the path through n_via >= 2 vias at the
- * current state; their world positions go to via_pos (3 per via) unless it is NULL. */
+ * current state; their world positions go to via_pos (3 per via) and the unit vector of the
+ * segment ending at each via k >= 1 to seg_dir + 3 k, unless they are NULL. */
 void occ_path_eval_vias(const occ_data *data, const occ_via *via, int n_via, double *length, double *velocity,
-                        double *via_pos);
+                        double *via_pos, double *seg_dir);
 
 /* Applies a tension (N, >= 0 pulls the vias together) along every segment whose two vias are on
  * different bodies: +T e at the first via, -T e at the second (e from first to second), at the
@@ -21,10 +22,15 @@ void occ_path_eval_vias(const occ_data *data, const occ_via *via, int n_via, dou
  * occ_step (a force producer). */
 void occ_path_apply_vias(occ_data *data, const occ_via *via, int n_via, double tension, const double *via_pos);
 
-/* The same on a muscle's path. */
+/* The same with the segments' unit vectors as occ_path_eval_vias stored them. */
+void occ_path_apply_dirs(occ_data *data, const occ_via *via, int n_via, double tension, const double *via_pos,
+                         const double *seg_dir);
+
+/* The same on a muscle's path (seg_dir may be NULL). */
 void occ_path_eval(const occ_data *data, const occ_model_muscle *muscle, double *length, double *velocity,
-                   double *via_pos);
-void occ_path_apply(occ_data *data, const occ_model_muscle *muscle, double tension, const double *via_pos);
+                   double *via_pos, double *seg_dir);
+void occ_path_apply(occ_data *data, const occ_model_muscle *muscle, double tension, const double *via_pos,
+                    const double *seg_dir);
 
 /* Moment arm (m) of the path about a world axis (unit) through a joint's centre, for a
  * rotation of the joint's child subtree: r = -dL/dtheta. 0 when the path does not cross it. */

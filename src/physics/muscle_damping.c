@@ -111,15 +111,14 @@ static void path_jacobian(occ_data *d, int i)
 {
     damping_tree *t = &d->dt;
     const occ_model_muscle *mm = &d->model->muscles[i];
-    const double *vp = d->via_pos + 3 * d->via_first[i];
+    const double *vp = d->via_pos + 3 * d->via_first[i], *dir = d->via_dir + 3 * d->via_first[i];
     const int *touch = t->mtouch + t->mtouch_first[i];
     int n_touch = t->mtouch_first[i + 1] - t->mtouch_first[i];
     for (int q = 0; q < n_touch; q++) memset(t->mW + 6 * touch[q], 0, 6 * sizeof(double));
     for (int k = 1; k < mm->n_via; k++) {
         int a = mm->via[k - 1].body, b = mm->via[k].body;
         if (a == b) continue;
-        double e[3];
-        occ_path_segment(vp + 3 * (k - 1), vp + 3 * k, e);
+        const double *e = dir + 3 * k;
         if (t->base[a] != -2) add_end(t, a, vp + 3 * (k - 1), e, -1);
         if (t->base[b] != -2) add_end(t, b, vp + 3 * k, e, 1);
     }
@@ -204,7 +203,7 @@ void sim_muscle_damping_apply(occ_data *d, const double *x)
     for (int i = 0; i < d->model->n_muscles; i++) {
         if (!(t->mb[i] > 0)) continue;
         double dT = t->mb[i] * (row_times(t, i, x) - t->mJu[i]);
-        occ_path_apply(d, &d->model->muscles[i], dT, d->via_pos + 3 * d->via_first[i]);
+        occ_path_apply(d, &d->model->muscles[i], dT, d->via_pos + 3 * d->via_first[i], d->via_dir + 3 * d->via_first[i]);
     }
 }
 

@@ -8,7 +8,8 @@
 static void evaluate_path(occ_data *d, int i)
 {
     occ_muscle_state *ms = &d->muscle[i];
-    occ_path_eval(d, &d->model->muscles[i], &ms->length, &ms->velocity, d->via_pos + 3 * d->via_first[i]);
+    occ_path_eval(d, &d->model->muscles[i], &ms->length, &ms->velocity, d->via_pos + 3 * d->via_first[i],
+                  d->via_dir + 3 * d->via_first[i]);
 }
 
 /* The muscle's mechanics from its path (evaluate_path) and activation, into its state record. */
@@ -79,7 +80,8 @@ void sim_apply_muscles(occ_data *d)
 {
     for (int i = 0; i < d->model->n_muscles; i++)
         if (d->muscle[i].out.force > 0)
-            occ_path_apply(d, &d->model->muscles[i], d->muscle[i].out.force, d->via_pos + 3 * d->via_first[i]);
+            occ_path_apply(d, &d->model->muscles[i], d->muscle[i].out.force, d->via_pos + 3 * d->via_first[i],
+                           d->via_dir + 3 * d->via_first[i]);
 }
 
 const occ_muscle_state *occ_data_muscle(const occ_data *d, int i) { return &d->muscle[i]; }

@@ -68,13 +68,14 @@ occ_data *occ_data_create(const occ_model *model, const occ_sim_def *def, char *
         int n_via = 0;
         for (int i = 0; i < model->n_muscles; i++) n_via += model->muscles[i].n_via;
         d->via_pos = calloc(n_via ? 3 * (size_t)n_via : 1, sizeof *d->via_pos);
+        d->via_dir = calloc(n_via ? 3 * (size_t)n_via : 1, sizeof *d->via_dir);
         for (int i = 0, k = 0; d->via_first && i < model->n_muscles; k += model->muscles[i++].n_via)
             d->via_first[i] = k;
         d->geom = calloc(model->n_geoms ? model->n_geoms : 1, sizeof *d->geom);
         d->mesh = calloc(model->n_geoms ? model->n_geoms : 1, sizeof *d->mesh);
     }
     if (!d || !d->body || !d->constraint || !d->damper || !d->driven || !d->welded || !d->acc || !d->angacc ||
-        !d->v_prev || !d->w_prev || !d->q || !d->qd || !d->Q || !d->jc || !d->muscle || !d->via_pos ||
+        !d->v_prev || !d->w_prev || !d->q || !d->qd || !d->Q || !d->jc || !d->muscle || !d->via_pos || !d->via_dir ||
         !d->via_first || !d->geom || !d->mesh) {
         snprintf(err, errlen, "out of memory");
         occ_data_free(d);
@@ -140,6 +141,7 @@ void occ_data_free(occ_data *d)
     free(d->jc);
     free(d->muscle);
     free(d->via_pos);
+    free(d->via_dir);
     free(d->via_first);
     free(d->loads);
     free(d->producers);

@@ -102,6 +102,7 @@ struct occ_data {
     int n_producers;
     occ_muscle_state *muscle; /* per model muscle */
     double *via_pos;          /* world via positions at the current state, 3 per via */
+    double *via_dir;          /* unit vector of the segment ending at each via, 3 per via */
     int *via_first;           /* per muscle: its first via in via_pos */
     double time;          /* t0 + n_steps * step, computed so, without accumulated rounding */
     double t0;
