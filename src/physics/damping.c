@@ -72,9 +72,8 @@ void sim_damping_free(damping_tree *t)
     free(t->last_dof);
     free(t->inert);
     free(t->W);
-    damping_tree keep = {0};
-    keep.dirty = 1;
-    *t = keep;
+    damping_tree empty = {0};
+    *t = empty;
 }
 
 /* DOFs of joint j: its coordinates as tree mobilities (a 6-DOF joint: 3 rotations, 3 translations). */
@@ -308,10 +307,10 @@ int sim_damping_layout(occ_data *d)
         for (int i = 0; i < 3; i++)
             for (int c = 0; c < 3; c++) t->body_inertia[10 * b + 1 + 3 * i + c] = ms.I[4 * i + c];
     }
-    if (sim_muscle_damping_layout(d)) return 1;
-    t->dirty = 0;
-    return 0;
+    return sim_muscle_damping_layout(d);
 }
+
+int sim_damping_refresh(occ_data *d) { return d->def.ode_damping_rows ? 0 : sim_damping_layout(d); }
 
 /* Every body's pose at the end of the step to first order (c + h v, R + h [w] R): the joint
  * axes and inertias of the end of the step carry the velocity-product terms of the projection. */

@@ -16,7 +16,6 @@ static void drive_about(occ_data *d, int b, const occ_motion *motion, const doub
     vec_copy(db->com0, dBodyGetPosition(d->body[b]));
     memcpy(db->rot0, R, sizeof R);
     dBodySetKinematic(d->body[b]);
-    d->dt.dirty = 1; /* one body fewer in the joint-space damping */
 }
 
 int occ_data_drive(occ_data *d, int body, const occ_motion *motion)
@@ -37,11 +36,11 @@ int occ_data_drive(occ_data *d, int body, const occ_motion *motion)
     /* before the first step the root goes to its motion at t = 0 at once (a constant tilt is
      * there when the controllers take their references), the others after it by their joint
      * coordinates */
-    if (body != m->root || d->n_steps > 0) return 0;
+    if (body != m->root || d->n_steps > 0) return sim_damping_refresh(d); /* one body fewer in it */
     for (int b = 0; b < m->n_bodies; b++)
         if (d->driven[b].active) sim_drive_exact(d, b, 0);
     sim_apply_posture(d);
-    return sim_update_joints(d) || sim_start_muscles(d);
+    return sim_update_joints(d) || sim_start_muscles(d) || sim_damping_refresh(d);
 }
 
 /* Pose, velocity and acceleration of a driven body's COM at time t. */

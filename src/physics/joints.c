@@ -141,7 +141,7 @@ int occ_data_set_joint_position(occ_data *d, int joint, const double *q, int n)
         d->q[6 * joint + i] = q[i];
     }
     sim_apply_posture(d);
-    return sim_update_joints(d) || sim_start_muscles(d);
+    return sim_update_joints(d) || sim_start_muscles(d) || sim_damping_refresh(d);
 }
 
 /* Coordinates and rates of a joint from the body states; for 3/6-DOF joints also the joint

@@ -82,7 +82,6 @@ occ_data *occ_data_create(const occ_model *model, const occ_sim_def *def, char *
         return NULL;
     }
     d->def = dd;
-    d->dt.dirty = 1;
     /* rig parts fixed to a fixed or driven root move with it exactly: kinematic bodies, no joint rows */
     for (int b = 0; b < nb && !dd.free_base; b++) {
         int j = model->bodies[b].parent_joint;
@@ -110,7 +109,7 @@ occ_data *occ_data_create(const occ_model *model, const occ_sim_def *def, char *
         return NULL;
     }
     sim_update_joints(d); /* the zero configuration is never singular */
-    if (sim_start_muscles(d)) {
+    if (sim_start_muscles(d) || sim_damping_refresh(d)) {
         snprintf(err, errlen, "%s", d->error);
         occ_data_free(d);
         return NULL;
@@ -222,9 +221,9 @@ static void apply_loads(occ_data *d, double t)
 int occ_data_set_extra_damping(occ_data *d, double c)
 {
     if (!(c >= 0) || !isfinite(c)) return sim_fail(d, "extra damping must be a finite number >= 0 (got %g)", c);
-    if (c != d->extra_damping) d->dt.dirty = 1; /* it enters which joints are stiff */
+    int changed = c != d->extra_damping; /* it enters which joints are stiff */
     d->extra_damping = c;
-    return 0;
+    return changed ? sim_damping_refresh(d) : 0;
 }
 
 void occ_data_peak_speeds(const occ_data *d, double *speed, int *speed_body, double *angular_speed,
@@ -297,10 +296,6 @@ int occ_step(const occ_model *model, occ_data *d)
     if (!OCC_ODE_ARM(&trap)) {
         occ_ode_disarm(&trap);
         return sim_fail(d, "t = %.6f s: %s", t, trap.message);
-    }
-    if (!d->def.ode_damping_rows && d->dt.dirty && sim_damping_layout(d)) {
-        occ_ode_disarm(&trap);
-        return 1;
     }
     double c0 = profile_clock(d);
     for (int b = 0; b < nb; b++) {

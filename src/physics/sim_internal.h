@@ -39,7 +39,6 @@ typedef struct load_entry {
 /* Joint damping made implicit in joint space (damping.c): the layout of the tree DOFs of the
  * free bodies and the per-step workspace. */
 typedef struct damping_tree {
-    int dirty;            /* the layout is rebuilt before the next step (creation, a new drive) */
     int n_dof;
     int *joint_dof;       /* per joint: its first DOF when it is stiff (damping.c), else -1 */
     unsigned char *joint_explicit; /* per joint: damping applied explicitly (not stiff) */
@@ -133,6 +132,9 @@ void sim_apply_posture(occ_data *d);
 
 /* damping.c: joint damping solved in joint space (occ_sim_def.ode_damping_rows = 0). */
 int sim_damping_layout(occ_data *d);
+/* The layout again after what it depends on changed (creation, posture, drives, settling
+ * damping, a loaded state): outside the step, so that no step allocates. */
+int sim_damping_refresh(occ_data *d);
 int sim_damping_apply(occ_data *d, double h);
 void sim_damping_correct(occ_data *d, double h);
 

@@ -143,7 +143,7 @@ int occ_data_state_load(occ_data *d, const char *path, const occ_state_section *
             d->muscle[i].fiber_length = mv[2];
         }
         occ_data_set_time(d, t);
-        if (sim_update_joints(d) || sim_restart_muscles(d)) {
+        if (sim_update_joints(d) || sim_restart_muscles(d) || sim_damping_refresh(d)) {
             snprintf(err, errlen, "%s: %s", path, d->error);
             ok = 0;
         }
