@@ -44,11 +44,32 @@ int occ_data_drive(occ_data *d, int body, const occ_motion *motion)
 }
 
 /* Pose, velocity and acceleration of a driven body's COM at time t. */
-static void driven_state(const driven_body *db, double t, double c[3], double R[9], double v[3],
+/* The motion at t, from the data's two-entry memo when the same signals were just evaluated
+ * at t: a root and the rig parts welded to it share one motion, and each step asks for t and
+ * t + h, the next one for t + h again. */
+static void motion_at(occ_data *d, const occ_motion *mo, double t, occ_motion_state *s)
+{
+    for (int k = 0; k < 2; k++) {
+        const motion_memo *e = &d->motion_memo[k];
+        if (e->valid && e->t == t && memcmp(e->dof, mo->dof, sizeof e->dof) == 0) {
+            *s = e->s;
+            return;
+        }
+    }
+    occ_motion_eval(mo, t, s);
+    motion_memo *e = &d->motion_memo[d->motion_memo_next];
+    d->motion_memo_next ^= 1;
+    e->valid = 1;
+    e->t = t;
+    memcpy(e->dof, mo->dof, sizeof e->dof);
+    e->s = *s;
+}
+
+static void driven_state(occ_data *d, const driven_body *db, double t, double c[3], double R[9], double v[3],
                          double w[3], double a[3], double wd[3])
 {
     occ_motion_state s;
-    occ_motion_eval(&db->motion, t, &s);
+    motion_at(d, &db->motion, t, &s);
     double r0[3], r[3], wr[3], wwr[3], wdr[3];
     for (int i = 0; i < 3; i++) r0[i] = db->com0[i] - db->pivot0[i];
     occ_mat_vec(s.R, r0, r);
@@ -70,8 +91,8 @@ static void driven_state(const driven_body *db, double t, double c[3], double R[
 void sim_drive_for_step(occ_data *d, int b, double t, double h)
 {
     double c0[3], R0[9], c1[3], R1[9], v[3], w[3], a[3], wd[3], dR[9], rv[3];
-    driven_state(&d->driven[b], t, c0, R0, v, w, a, wd);
-    driven_state(&d->driven[b], t + h, c1, R1, v, w, a, wd);
+    driven_state(d, &d->driven[b], t, c0, R0, v, w, a, wd);
+    driven_state(d, &d->driven[b], t + h, c1, R1, v, w, a, wd);
     dBodySetPosition(d->body[b], c0[0], c0[1], c0[2]);
     set_rotation(d->body[b], R0);
     occ_mat_mult(R1, R0, dR);
@@ -84,7 +105,7 @@ void sim_drive_for_step(occ_data *d, int b, double t, double h)
 void sim_drive_exact(occ_data *d, int b, double t)
 {
     double c[3], R[9], v[3], w[3], a[3], wd[3];
-    driven_state(&d->driven[b], t, c, R, v, w, a, wd);
+    driven_state(d, &d->driven[b], t, c, R, v, w, a, wd);
     dBodySetPosition(d->body[b], c[0], c[1], c[2]);
     set_rotation(d->body[b], R);
     dBodySetLinearVel(d->body[b], v[0], v[1], v[2]);

@@ -6,6 +6,7 @@
 #include <ode/ode.h>
 
 #include "math/rot.h"
+#include "physics/motion.h"
 #include "occusim/sim.h"
 
 typedef struct driven_body {
@@ -15,6 +16,14 @@ typedef struct driven_body {
     double rot0[9];   /* body axes in the world at the initial pose */
     int active;
 } driven_body;
+
+/* A motion evaluated at a time (drive.c's memo). */
+typedef struct motion_memo {
+    int valid;
+    double t;
+    const occ_signal *dof[6];
+    occ_motion_state s;
+} motion_memo;
 
 /* A joint's frame and Euler rate matrix at the current state, computed once per step. */
 typedef struct joint_cache {
@@ -88,6 +97,8 @@ struct occ_data {
     dGeomID *geom;        /* per model geom */
     dTriMeshDataID *mesh; /* per model geom, 0 unless a mesh */
     driven_body *driven;  /* per body */
+    motion_memo motion_memo[2]; /* the last two motions evaluated (drive.c) */
+    int motion_memo_next;
     unsigned char *welded; /* per body: fixed to a fixed or driven root through fixed joints only */
     double extra_damping;  /* added to every passive law's damping (settling aid), SI */
     double *acc;          /* per body: COM acceleration over the last step, 3 each */
