@@ -97,21 +97,29 @@ static double law_max_stiffness(const occ_passive_law *law)
     return kmax;
 }
 
+/* Mass, first moment and inertia tensor about O (13 numbers) of body b with COM c and axes R. */
+static void body_inertia_about(const damping_tree *t, int b, const double c[3], const double R[9],
+                               const double O[3], double ci[13], double Iw[9])
+{
+    const double *Ib = t->body_inertia + 10 * b + 1;
+    double RI[9], r[3], rr = 0, mass = t->body_inertia[10 * b];
+    occ_mat_mul(R, Ib, RI);
+    occ_mat_mult(RI, R, Iw);
+    for (int i = 0; i < 3; i++) r[i] = c[i] - O[i], rr += r[i] * r[i];
+    ci[0] = mass;
+    for (int i = 0; i < 3; i++) ci[1 + i] = mass * r[i];
+    for (int i = 0; i < 3; i++)
+        for (int k = 0; k < 3; k++) ci[4 + 3 * i + k] = Iw[3 * i + k] + mass * ((i == k) * rr - r[i] * r[k]);
+}
+
 /* Moment of inertia of body b about the axis a through the point p (world, current pose). */
 static double inertia_about(const occ_data *d, int b, const double p[3], const double a[3])
 {
-    dMass ms;
-    dBodyGetMass(d->body[b], &ms);
-    double R[9], Ib[9], RI[9], I[9], Ia[3], r[3], ra = 0, rr = 0;
+    double R[9], ci[13], Iw[9], Ja[3];
     get_rotation(d->body[b], R);
-    for (int i = 0; i < 3; i++)
-        for (int c = 0; c < 3; c++) Ib[3 * i + c] = ms.I[4 * i + c];
-    occ_mat_mul(R, Ib, RI);
-    occ_mat_mult(RI, R, I);
-    occ_mat_vec(I, a, Ia);
-    const dReal *x = dBodyGetPosition(d->body[b]);
-    for (int i = 0; i < 3; i++) r[i] = x[i] - p[i], ra += r[i] * a[i], rr += r[i] * r[i];
-    return occ_dot(a, Ia) + ms.mass * (rr - ra * ra);
+    body_inertia_about(&d->dt, b, dBodyGetPosition(d->body[b]), R, p, ci, Iw);
+    occ_mat_vec(ci + 4, a, Ja);
+    return occ_dot(a, Ja);
 }
 
 /* A joint whose explicit damping would be inaccurate or unstable: h c / I above
@@ -137,9 +145,8 @@ static int joint_is_stiff(const occ_data *d, int j)
         int ends[2] = {jt->child, jt->parent};
         for (int e = 0; e < 2; e++) {
             if (!sim_is_free(d, ends[e])) continue;
-            dMass ms;
-            dBodyGetMass(d->body[ends[e]], &ms);
-            inv += jt->kind == OCC_JOINTKIND_PRISMATIC ? 1 / ms.mass : 1 / inertia_about(d, ends[e], pc, a);
+            double mass = d->dt.body_inertia[10 * ends[e]];
+            inv += jt->kind == OCC_JOINTKIND_PRISMATIC ? 1 / mass : 1 / inertia_about(d, ends[e], pc, a);
         }
         if (!(h * c * inv <= d->def.explicit_damping_limit)) return 1;
     }
@@ -268,8 +275,18 @@ int sim_damping_layout(occ_data *d)
     t->last_dof = malloc(sizeof(int) * nbb);
     t->cluster = malloc(sizeof(int) * nbb);
     t->up = malloc(sizeof(int) * nbb);
-    if (!t->joint_dof || !t->joint_explicit || !t->stiff || !t->kind || !t->base || !t->last_dof || !t->cluster || !t->up)
+    t->body_inertia = malloc(sizeof(double) * 10 * nbb);
+    if (!t->joint_dof || !t->joint_explicit || !t->stiff || !t->kind || !t->base || !t->last_dof || !t->cluster ||
+        !t->up || !t->body_inertia)
         return sim_fail(d, "out of memory");
+    /* mass and inertia about the COM in body axes, as ODE holds them */
+    for (int b = 0; b < nb; b++) {
+        dMass ms;
+        dBodyGetMass(d->body[b], &ms);
+        t->body_inertia[10 * b] = ms.mass;
+        for (int i = 0; i < 3; i++)
+            for (int c = 0; c < 3; c++) t->body_inertia[10 * b + 1 + 3 * i + c] = ms.I[4 * i + c];
+    }
     int n = mark_members(d);
     size_t nn = n ? (size_t)n : 1, nm = m->n_muscles ? (size_t)m->n_muscles : 1;
     t->dof_parent = malloc(sizeof(int) * nn);
@@ -288,25 +305,16 @@ int sim_damping_layout(occ_data *d)
     t->mb = calloc(nm, sizeof(double));
     t->mJu = calloc(nm, sizeof(double));
     t->mW = malloc(sizeof(double) * 6 * nbb);
-    t->body_inertia = malloc(sizeof(double) * 10 * nbb);
     t->pose = malloc(sizeof(double) * 12 * nbb);
     t->inert = malloc(sizeof(double) * 13 * nbb);
     t->W = malloc(sizeof(double) * 6 * nbb);
     if (!t->dof_parent || !t->dof_joint || !t->dof_body || !t->dof_rot || !t->dof_axis || !t->D || !t->s ||
         !t->diag || !t->x || !t->x_pred || !t->r || !t->u_now || !t->anc_first || !t->mb || !t->mJu || !t->mW ||
-        !t->body_inertia || !t->pose || !t->inert || !t->W)
+        !t->pose || !t->inert || !t->W)
         return sim_fail(d, "out of memory");
     t->n_dof = n;
     number_dofs(d);
     if (ancestor_lists(d)) return 1;
-    /* mass and inertia about the COM in body axes, as ODE holds them */
-    for (int b = 0; b < nb; b++) {
-        dMass ms;
-        dBodyGetMass(d->body[b], &ms);
-        t->body_inertia[10 * b] = ms.mass;
-        for (int i = 0; i < 3; i++)
-            for (int c = 0; c < 3; c++) t->body_inertia[10 * b + 1 + 3 * i + c] = ms.I[4 * i + c];
-    }
     return sim_muscle_damping_layout(d);
 }
 
@@ -376,21 +384,6 @@ static void motion_vectors(occ_data *d, const double O[3])
             s[3] = a[0], s[4] = a[1], s[5] = a[2];
         }
     }
-}
-
-/* Mass, first moment and inertia tensor about O (13 numbers) of body b with COM c and axes R. */
-static void body_inertia_about(const damping_tree *t, int b, const double c[3], const double R[9],
-                               const double O[3], double ci[13], double Iw[9])
-{
-    const double *Ib = t->body_inertia + 10 * b + 1;
-    double RI[9], r[3], rr = 0, mass = t->body_inertia[10 * b];
-    occ_mat_mul(R, Ib, RI);
-    occ_mat_mult(RI, R, Iw);
-    for (int i = 0; i < 3; i++) r[i] = c[i] - O[i], rr += r[i] * r[i];
-    ci[0] = mass;
-    for (int i = 0; i < 3; i++) ci[1 + i] = mass * r[i];
-    for (int i = 0; i < 3; i++)
-        for (int k = 0; k < 3; k++) ci[4 + 3 * i + k] = Iw[3 * i + k] + mass * ((i == k) * rr - r[i] * r[k]);
 }
 
 static void inertia_times(const double *ci, const double *s, double F[6]);
