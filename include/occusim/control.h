@@ -232,6 +232,13 @@ typedef struct occ_controller_def {
     occ_chain_def chain;
     occ_baseline_def baseline;    /* added to the feedback of muscle controllers */
     occ_delay_mode delay_mode;    /* default OCC_DELAY_LINEAR */
+    /* Steps taken off every delay of a muscle controller (>= 0; default 0.5). Its excitation
+     * is sensed at t and held over [t, t + h], and the activation integrates that hold
+     * exactly: a zero-order hold, which lags the loop by h / 2 on top of the delay and makes
+     * the loop delay depend on the step. A lead of 0.5 realises max(delay - h / 2, 0) in the
+     * delay line, so that the loop delay is the parameter's at any step (docs/controllers.md
+     * 1). The lumbar controller's torque acts at once and gets no lead. */
+    double hold_lead;
     occ_reflex_def reflex;
     occ_lambda_def lambda;
     occ_putra_def putra;

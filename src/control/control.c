@@ -31,6 +31,7 @@ occ_controller_def occ_controller_def_default(occ_controller_kind kind)
     snprintf(d.name, sizeof d.name, "%s", occ_controller_kind_name(kind) ? occ_controller_kind_name(kind) : "?");
     snprintf(d.chain.head, sizeof d.chain.head, "head");
     d.delay_mode = OCC_DELAY_LINEAR;
+    d.hold_lead = kind == OCC_CTRL_LUMBAR ? 0.0 : 0.5;
     d.baseline.postural = (kind == OCC_CTRL_POSTURAL || kind == OCC_CTRL_HAPPEE || kind == OCC_CTRL_ZHENG)
                               ? OCC_POSTURAL_BALANCE
                               : OCC_POSTURAL_NONE;
@@ -121,8 +122,12 @@ void occ_ctrl_tuning_to_u(const ctrl *c, int n, const double S[3], double *u)
 
 occ_delay *occ_ctrl_delay(const ctrl *c, double delay, double h, int channels, char *err, size_t errlen)
 {
+    if (!(c->def.hold_lead >= 0) || !isfinite(c->def.hold_lead)) {
+        snprintf(err, errlen, "hold_lead must be a finite number >= 0 (steps)");
+        return NULL;
+    }
     occ_delay_def dd = occ_delay_def_default();
-    dd.delay = delay;
+    dd.delay = fmax(delay - c->def.hold_lead * h, 0.0);
     dd.step = h;
     dd.channels = channels;
     dd.mode = c->def.delay_mode;

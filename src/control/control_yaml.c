@@ -43,7 +43,7 @@ static const num_key lumbar_keys[] = {K("K", lumbar.K), K("B", lumbar.B), K("kp"
 static const num_key no_keys[] = {{NULL, 0, 0}};
 
 /* Keys other than the numeric ones, per kind (NULL-terminated, after the common keys). */
-static const char *const common_keys[] = {"kind", "name", "head", "base", "delay_mode", "postural", "cocontraction", NULL};
+static const char *const common_keys[] = {"kind", "name", "head", "base", "delay_mode", "hold_lead", "postural", "cocontraction", NULL};
 static const char *const extra_lambda[] = {"reference", NULL};
 static const char *const extra_putra[] = {"apf", "mlf", "head_point", NULL};
 static const char *const extra_zheng[] = {"condition", NULL};
@@ -155,6 +155,10 @@ static int read_common(occ_yaml *y, yaml_node_t *map, occ_controller_def *d)
         int mode;
         if (!read_enum(y, v, "delay_mode", modes, &mode)) return 0;
         d->delay_mode = mode ? OCC_DELAY_NEAREST : OCC_DELAY_LINEAR;
+    }
+    if ((v = occ_yaml_get(y, map, "hold_lead"))) {
+        if (!occ_yaml_number(y, v, 1.0, &d->hold_lead)) return 0;
+        if (!(d->hold_lead >= 0)) return occ_yaml_fail(y, v, "controller: hold_lead must be >= 0 (steps)");
     }
     if ((v = occ_yaml_get(y, map, "postural"))) {
         static const char *const modes[] = {"none", "balance", "synergy", NULL};

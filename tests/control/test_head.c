@@ -83,13 +83,19 @@ int main(void)
     cd[0].putra.mlf = 0;
     cd[1].baseline.postural = OCC_POSTURAL_NONE;
     cd[1].baseline.cocontraction = 0;
+    /* the delays as given (no hold lead): the closed forms below sample whole steps back */
+    occ_controller_def lead = cd[1];
+    cd[0].hold_lead = cd[1].hold_lead = 0;
     occ_controller_set *s = occ_controller_set_create(m, d, cd, 1, H, err, sizeof err);
     occ_controller_set *sh = occ_controller_set_create(m, d, cd + 1, 1, H, err, sizeof err);
+    /* the default lead of half a step: 19.5 ms, halfway between the samples 19 and 20 back */
+    occ_controller_set *sl = occ_controller_set_create(m, d, &lead, 1, H, err, sizeof err);
     occ_controller_def zd = occ_controller_def_default(OCC_CTRL_ZHENG);
     zd.baseline.postural = OCC_POSTURAL_NONE;
+    zd.hold_lead = 0;
     occ_controller_set *sz = occ_controller_set_create(m, d, &zd, 1, H, err, sizeof err);
-    CHECK(s != NULL && sh != NULL && sz != NULL);
-    if (!s || !sh) {
+    CHECK(s != NULL && sh != NULL && sz != NULL && sl != NULL);
+    if (!s || !sh || !sl) {
         fprintf(stderr, "%s\n", err);
         return check_report("test_head");
     }
@@ -141,11 +147,12 @@ int main(void)
         memcpy(oto_ref, o.otolith, sizeof oto_ref);
     }
 
-    double worst_angle = 0, worst_u = 0, worst_prime = 0, worst_m = 0;
+    double worst_angle = 0, worst_u = 0, worst_prime = 0, worst_m = 0, worst_lead = 0;
     for (int k = 0; k < 300; k++) {
         double t = k * H;
         CHECK(occ_controller_step(s, m, d) == 0);
         CHECK(occ_controller_step(sh, m, d) == 0);
+        CHECK(occ_controller_step(sl, m, d) == 0);
         CHECK(occ_controller_step(sz, m, d) == 0);
         worst_angle = fmax(worst_angle, fabs(occ_controller_set_channel_value(s, c_angle) - theta_of(t)));
         double td = t - 0.015;
@@ -167,6 +174,10 @@ int main(void)
             const occ_happee_def *hp = &cd[1].happee;
             double expect = -(hp->G_sc[0] * w_hist[k - 20] + hp->G_ton[0] * theta_of(t - 0.020));
             worst_m = fmax(worst_m, fabs(occ_controller_set_channel_value(sh, c_m) - expect));
+            double w_mid = 0.5 * (w_hist[k - 19] + w_hist[k - 20]);
+            double th_mid = 0.5 * (theta_of(t - 0.019) + theta_of(t - 0.020));
+            double expect_lead = -(hp->G_sc[0] * w_mid + hp->G_ton[0] * th_mid);
+            worst_lead = fmax(worst_lead, fabs(occ_controller_set_channel_value(sl, c_m) - expect_lead));
         }
         CHECK(occ_step(m, d) == 0);
     }
@@ -179,6 +190,8 @@ int main(void)
     occ_controller_set_free(sz);
     printf("VCR: worst |moment - closed form| %.2e N m\n", worst_m);
     CHECK(worst_m < 1e-9);
+    printf("VCR with the half-step hold lead: worst |moment - closed form| %.2e N m\n", worst_lead);
+    CHECK(worst_lead < 1e-9);
     printf("APF: worst |angle - theta| %.2e rad, |u - closed form| %.2e, prime mover excitation %.2e\n",
            worst_angle, worst_u, worst_prime);
     CHECK(worst_angle < 1e-9);
@@ -187,6 +200,7 @@ int main(void)
     occ_synergy_info_free(&syn);
     occ_controller_set_free(s);
     occ_controller_set_free(sh);
+    occ_controller_set_free(sl);
     occ_data_free(d);
     occ_signal_free(rz);
     occ_model_free(m);

@@ -110,6 +110,7 @@ static void test_reflex_timing(void)
     cs.column = "x";
     f = make(&cs);
     occ_controller_def cd = occ_controller_def_default(OCC_CTRL_REFLEX);
+    cd.hold_lead = 0; /* the delay as given: whole steps (the lead: tests/control/test_head.c) */
     occ_controller_set *s = occ_controller_set_create(f.m, f.d, &cd, 1, H, err, sizeof err);
     CHECK(s != NULL);
     if (!s) {

@@ -68,8 +68,9 @@ int main(void)
            "explicit 1 ms %.2e / %.2e, implicit 0.25 ms %.2e / %.2e\n",
            implicit, rms_implicit, explicit_, rms_explicit, fine, rms_fine);
     CHECK(implicit < 0.01);
-    /* the explicit terms still cycle: the mechanism is still there, and this test can fail */
-    CHECK(explicit_ > 0.5);
+    /* the explicit terms still cycle (0.35 rad/s; 1.6 before the controllers' hold lead shortened
+     * the loop delay by half a step): the mechanism is still there, and this test can fail */
+    CHECK(explicit_ > 0.1);
     /* the motion left is smooth and matches the quarter step's r.m.s. within a factor 2 (a
      * few mrad/s of slow sway either way) */
     CHECK(rms_implicit < 2 * rms_fine + 1e-3);
