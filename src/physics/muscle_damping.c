@@ -28,6 +28,13 @@ static double damping_slope(const occ_data *d, int i)
     return fmax(ms->out.dforce_dvelocity, 0);
 }
 
+int sim_muscle_damping_takes(const occ_data *d, int i)
+{
+    const damping_tree *t = &d->dt;
+    if (d->def.ode_damping_rows || d->def.muscles_off || t->n_dof == 0 || !t->mnz_first) return 0;
+    return t->mnz_first[i + 1] > t->mnz_first[i] && damping_slope(d, i) > 0;
+}
+
 int sim_muscle_damping_layout(occ_data *d)
 {
     damping_tree *t = &d->dt;
@@ -161,6 +168,7 @@ int sim_muscle_damping_assemble(occ_data *d, double h)
         const double *J = t->mJ + t->mnz_first[i];
         const int *nz = t->mnz + t->mnz_first[i];
         double hb = h * t->mb[i];
+        int contiguous = n_nz > 0 && nz[n_nz - 1] - nz[0] == n_nz - 1;
         /* h b J J^T into the packed lower triangle: each DOF k of the row against its ancestors
          * (nearest first, descending) among the row's (ascending) */
         for (int a = 0; a < n_nz; a++) {
@@ -169,9 +177,15 @@ int sim_muscle_damping_assemble(occ_data *d, double h)
             t->diag[k] += hbJ * J[a];
             int q = t->anc_first[k], q_end = t->anc_first[k + 1];
             if (t->anc_chain[k]) {
-                /* ancestors k-1, k-2, ...: DOF j sits at q + k - 1 - j */
+                /* ancestors k-1, k-2, ...: DOF j sits at q + k - 1 - j; for a row of
+                 * consecutive DOFs (nz[c] = nz[0] + c) that is q + a - 1 - c */
                 double *row = t->Lp + q + k - 1;
-                for (int c = a - 1; c >= 0; c--) row[-nz[c]] += hbJ * J[c];
+                if (contiguous) {
+                    double *dst = t->Lp + q + a - 1;
+                    for (int c = 0; c < a; c++) dst[-c] += hbJ * J[c];
+                } else {
+                    for (int c = a - 1; c >= 0; c--) row[-nz[c]] += hbJ * J[c];
+                }
                 continue;
             }
             for (int c = a - 1; c >= 0; c--) {
@@ -190,11 +204,13 @@ static void add_row(const damping_tree *t, int i, double factor, double *y)
     for (int a = 0; a < t->mnz_first[i + 1] - t->mnz_first[i]; a++) y[nz[a]] += factor * J[a];
 }
 
+/* The tension T itself was left to this solve (sim_muscle_damping_takes): its generalised force
+ * -T J joins the right-hand side, and T + dT goes on the path once, after the solve. */
 void sim_muscle_damping_rhs(occ_data *d, double h, double *rhs)
 {
     const damping_tree *t = &d->dt;
     for (int i = 0; i < d->model->n_muscles; i++)
-        if (t->mb[i] > 0) add_row(t, i, h * t->mb[i] * t->mJu[i], rhs);
+        if (t->mb[i] > 0) add_row(t, i, h * (t->mb[i] * t->mJu[i] - d->muscle[i].out.force), rhs);
 }
 
 void sim_muscle_damping_apply(occ_data *d, const double *x)
@@ -202,8 +218,8 @@ void sim_muscle_damping_apply(occ_data *d, const double *x)
     const damping_tree *t = &d->dt;
     for (int i = 0; i < d->model->n_muscles; i++) {
         if (!(t->mb[i] > 0)) continue;
-        double dT = t->mb[i] * (row_times(t, i, x) - t->mJu[i]);
-        occ_path_apply(d, &d->model->muscles[i], dT, d->via_pos + 3 * d->via_first[i], d->via_dir + 3 * d->via_first[i]);
+        double T = d->muscle[i].out.force + t->mb[i] * (row_times(t, i, x) - t->mJu[i]);
+        occ_path_apply(d, &d->model->muscles[i], T, d->via_pos + 3 * d->via_first[i], d->via_dir + 3 * d->via_first[i]);
     }
 }
 

@@ -78,8 +78,9 @@ int sim_advance_muscles(occ_data *d, double h)
 /* The muscles' forces, evaluated at the current state, along their paths. */
 void sim_apply_muscles(occ_data *d)
 {
+    /* a muscle whose velocity slope is implicit gets its tension from the damping solve */
     for (int i = 0; i < d->model->n_muscles; i++)
-        if (d->muscle[i].out.force > 0)
+        if (d->muscle[i].out.force > 0 && !sim_muscle_damping_takes(d, i))
             occ_path_apply(d, &d->model->muscles[i], d->muscle[i].out.force, d->via_pos + 3 * d->via_first[i],
                            d->via_dir + 3 * d->via_first[i]);
 }

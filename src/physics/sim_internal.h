@@ -152,11 +152,13 @@ void sim_damping_correct(occ_data *d, double h);
 /* Rate of DOF k along its motion vector at the current body velocities. */
 double sim_damping_rate(const occ_data *d, int k);
 
-/* muscle_damping.c: the rigid-tendon muscles' fibre damping inside that solve. Assemble adds
- * h b J J^T to the packed matrix (after M + h D, before factorising) and returns 1 when any
- * muscle took part (u_now set first); rhs adds h b J (J u_now); apply puts the tension
- * b J (x - u_now) on each path;
+/* muscle_damping.c: the rigid-tendon muscles' fibre damping inside that solve. Takes: muscle i
+ * takes part this step (its slope b > 0 over tree DOFs); then sim_apply_muscles leaves its
+ * tension T to the solve. Assemble adds h b J J^T to the packed matrix (after M + h D, before
+ * factorising) and returns 1 when any muscle took part (u_now set first); rhs adds
+ * h (b J u_now - T) J; apply puts the tension T + b J (x - u_now) on each path;
  * times adds sum b J (J r) to y. */
+int sim_muscle_damping_takes(const occ_data *d, int i);
 int sim_muscle_damping_layout(occ_data *d);
 int sim_muscle_damping_assemble(occ_data *d, double h);
 void sim_muscle_damping_rhs(occ_data *d, double h, double *rhs);
