@@ -40,6 +40,9 @@ foreach(module ${OCC_MODULES})
   list(APPEND OCC_C_SOURCES ${module_sources})
 endforeach()
 add_library(occusim STATIC ${OCC_C_SOURCES})
+# The joint-space solve's short dense loops (factorisation, rank-one updates) vectorise at -O3;
+# without -ffast-math that keeps every result bit-identical (docs/performance.md).
+set_source_files_properties(src/physics/damping.c src/physics/muscle_damping.c PROPERTIES COMPILE_OPTIONS "-O3")
 target_include_directories(occusim PUBLIC include PRIVATE src)
 target_compile_definitions(occusim PRIVATE dDOUBLE OCC_VERSION="${PROJECT_VERSION}")
 target_link_libraries(occusim PUBLIC PkgConfig::ODE PkgConfig::URDFDOM PkgConfig::ASSIMP
