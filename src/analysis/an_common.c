@@ -1,27 +1,16 @@
 /* an_common.c - messages, argument checks and second-order sections for src/analysis. */
 #include "analysis/an_common.h"
+#include "util/errf.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
-
-int occ_an_fail(char *err, size_t errlen, int status, const char *fmt, ...)
-{
-    if (err && errlen) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return status;
-}
 
 int occ_an_check_finite(const double *x, int n, int stride, const char *what, char *err,
                         size_t errlen)
 {
     for (long i = 0; i < (long)n * stride; i++)
         if (!isfinite(x[i]))
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "%s: sample %ld is not finite (%g)",
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "%s: sample %ld is not finite (%g)",
                                what, i / stride, x[i]);
     return 0;
 }
@@ -30,7 +19,7 @@ int occ_an_check_dt(double dt, const char *what, char *err, size_t errlen)
 {
     if (isfinite(dt) && dt > 0)
         return 0;
-    return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "%s: time step must be > 0 (got %g)", what, dt);
+    return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "%s: time step must be > 0 (got %g)", what, dt);
 }
 
 int occ_an_bilinear(const double n[3], const double d[3], double w_p, double dt,

@@ -5,13 +5,11 @@
 
 #include <stddef.h>
 
+#include "util/errf.h"
+
 #include "occusim/analysis.h"
 
 #define OCC_AN_PI 3.14159265358979323846
-
-/* Writes a formatted message into err (if err and errlen); returns `status`. */
-int occ_an_fail(char *err, size_t errlen, int status, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
 
 /* EINVAL "WHAT: sample I is not finite (V)" for the first non-finite x[i] (x may hold
  * `stride` interleaved values a sample), else 0. */

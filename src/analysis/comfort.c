@@ -10,6 +10,7 @@
  * m (pi f / fs)^2 / 3: -0.36 % for Wk at 80 Hz and fs = 2 kHz (measured in
  * tests/analysis/test_comfort.c). The sections run in cascade, sample by sample, from rest. */
 #include "analysis/an_common.h"
+#include "util/errf.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -87,10 +88,10 @@ static int weighting_sections(occ_weighting w, double dt, occ_an_biquad q[4], ch
     stage st[4];
     int k = weighting_stages(w, st);
     if (k < 0)
-        return -occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "weighting: unknown weighting %d", (int)w);
+        return -occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "weighting: unknown weighting %d", (int)w);
     for (int i = 0; i < k; i++) {
         if (!(st[i].w_p * dt < OCC_AN_PI) || occ_an_bilinear(st[i].n, st[i].d, st[i].w_p, dt, &q[i]) != 0)
-            return -occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+            return -occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                                 "weighting %s: sampling rate %g Hz must exceed twice its corner %g Hz",
                                 occ_weighting_name(w), 1 / dt, st[i].w_p / (2 * OCC_AN_PI));
     }
@@ -101,9 +102,9 @@ int occ_weighting_response(occ_weighting w, double f, double fs, double *re, dou
                            size_t errlen)
 {
     if (!re || !im)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "weighting response: no output");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "weighting response: no output");
     if (!(f > 0) || !isfinite(f) || !isfinite(fs) || (fs > 0 && !(f < 0.5 * fs)))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "weighting response: need 0 < f < fs / 2 (got f = %g Hz, fs = %g Hz)", f, fs);
     double hr = 1, hi = 0;
     if (fs > 0) {
@@ -122,7 +123,7 @@ int occ_weighting_response(occ_weighting w, double f, double fs, double *re, dou
         stage st[4];
         int k = weighting_stages(w, st);
         if (k < 0)
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "weighting: unknown weighting %d", (int)w);
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "weighting: unknown weighting %d", (int)w);
         double om = 2 * OCC_AN_PI * f; /* s = j om: s^2 = -om^2 */
         for (int i = 0; i < k; i++) {
             double nr = st[i].n[0] - st[i].n[2] * om * om, ni = st[i].n[1] * om;
@@ -143,7 +144,7 @@ int occ_weighting_filter(occ_weighting w, const double *x, int n, double dt, dou
                          size_t errlen)
 {
     if (n < 1 || !x || !y)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "weighting: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "weighting: need 1 sample, got %d", n);
     int rc = occ_an_check_dt(dt, "weighting", err, errlen);
     if (!rc)
         rc = occ_an_check_finite(x, n, 1, "weighting", err, errlen);
@@ -216,7 +217,7 @@ static int window_samples(double tau, double dt, int *m, char *err, size_t errle
         return rc;
     double k = tau / dt;
     if (!(tau > 0) || !isfinite(tau) || !(k < 2e9) || lround(k) < 1)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "running r.m.s.: integration time %g s must be >= one step %g s", tau, dt);
     *m = (int)lround(k);
     return 0;
@@ -245,7 +246,7 @@ static void running_ms(const double *x, int n, int m, double *out)
 int occ_running_rms(const double *x, int n, double dt, double tau, double *out, char *err, size_t errlen)
 {
     if (n < 1 || !x || !out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "running r.m.s.: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "running r.m.s.: need 1 sample, got %d", n);
     int m = 0;
     int rc = window_samples(tau, dt, &m, err, errlen);
     if (!rc)
@@ -271,19 +272,19 @@ static double mtvv_of(const double *ms, int n, int m)
 int occ_mtvv(const double *x, int n, double dt, double tau, double *mtvv, char *err, size_t errlen)
 {
     if (n < 1 || !x || !mtvv)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "MTVV: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "MTVV: need 1 sample, got %d", n);
     int m = 0;
     int rc = window_samples(tau, dt, &m, err, errlen);
     if (!rc)
         rc = occ_an_check_finite(x, n, 1, "MTVV", err, errlen);
     if (!rc && n < m)
-        rc = occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        rc = occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                          "MTVV: %d samples are shorter than the integration time (%d samples)", n, m);
     if (rc)
         return rc;
     double *ms = malloc(sizeof(double) * (size_t)n);
     if (!ms)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "MTVV: out of memory (%d samples)", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "MTVV: out of memory (%d samples)", n);
     running_ms(x, n, m, ms);
     *mtvv = mtvv_of(ms, n, m);
     free(ms);
@@ -307,23 +308,23 @@ int occ_comfort_evaluate(const double *x, int n, double dt, const occ_comfort_de
                          char *err, size_t errlen)
 {
     if (!out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "comfort: no output");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "comfort: no output");
     memset(out, 0, sizeof *out);
     occ_comfort_def d = def ? *def : occ_comfort_def_default();
     if (n < 1 || !x)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "comfort: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "comfort: need 1 sample, got %d", n);
     if (!isfinite(d.k))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "comfort: axis factor is not finite");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "comfort: axis factor is not finite");
     int m = 0;
     int rc = window_samples(d.tau, dt, &m, err, errlen);
     if (!rc && n < m)
-        rc = occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        rc = occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                          "comfort: %d samples are shorter than the integration time (%d samples)", n, m);
     if (rc)
         return rc;
     double *a = malloc(sizeof(double) * (size_t)n * 2);
     if (!a)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "comfort: out of memory (%d samples)", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "comfort: out of memory (%d samples)", n);
     double *ms = a + n;
     if (d.weight)
         rc = occ_weighting_filter(d.weighting, x, n, dt, a, err, errlen);
@@ -362,9 +363,9 @@ int occ_motion_sickness_dose(const double *az, int n, double dt, int weight, dou
                              double *msi, char *err, size_t errlen)
 {
     if (n < 1 || !az)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "MSDV: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "MSDV: need 1 sample, got %d", n);
     if (!isfinite(km))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "MSDV: K_m is not finite");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "MSDV: K_m is not finite");
     int rc = occ_an_check_dt(dt, "MSDV", err, errlen);
     if (rc)
         return rc;
@@ -373,7 +374,7 @@ int occ_motion_sickness_dose(const double *az, int n, double dt, int weight, dou
     if (weight) {
         a = malloc(sizeof(double) * (size_t)n);
         if (!a)
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "MSDV: out of memory (%d samples)", n);
+            return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "MSDV: out of memory (%d samples)", n);
         rc = occ_weighting_filter(OCC_WEIGHT_F, az, n, dt, a, err, errlen);
         src = a;
     } else {

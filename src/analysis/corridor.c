@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "analysis/rating_common.h"
+#include "util/errf.h"
 
 /* Subject grids must be uniform within this fraction of their mean step to be rated. */
 #define SUBJECT_GRID_TOL 0.01
@@ -43,7 +44,7 @@ void occ_corridor_free(occ_corridor *c)
 static int check_k(double k_inner, double k_outer, char *err, size_t errlen)
 {
     if (!(isfinite(k_inner) && isfinite(k_outer) && k_inner >= 0 && k_inner <= k_outer))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "corridor: need 0 <= k_inner <= k_outer (%g, %g)", k_inner, k_outer);
     return 0;
 }
@@ -52,7 +53,7 @@ static int check_k(double k_inner, double k_outer, char *err, size_t errlen)
 static int check_subjects(const occ_time_curve *s, int k, double t0, double t1, char *err, size_t errlen)
 {
     if (k < 2)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "corridor: %d subjects (at least 2 needed)",
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "corridor: %d subjects (at least 2 needed)",
                                k);
     char who[48];
     for (int j = 0; j < k; j++) {
@@ -64,7 +65,7 @@ static int check_subjects(const occ_time_curve *s, int k, double t0, double t1, 
             return st;
         double slack = 1e-9 * (t1 - t0 > 0 ? t1 - t0 : 1);
         if (s[j].t[0] > t0 + slack || s[j].t[s[j].n - 1] < t1 - slack)
-            return occ_rating_fail(
+            return occ_errf(
                 err, errlen, OCC_RATING_EINVAL,
                 "corridor: subject %d covers %.9g to %.9g s, not the grid's %.9g to %.9g s", j, s[j].t[0],
                 s[j].t[s[j].n - 1], t0, t1);
@@ -100,7 +101,7 @@ occ_corridor *occ_corridor_mean_sd_create(const occ_time_curve *subjects, int k,
         occ_corridor_free(c);
         free(v);
         free(seg);
-        occ_rating_fail(err, errlen, OCC_RATING_ENOMEM, "corridor: out of memory");
+        occ_errf(err, errlen, OCC_RATING_ENOMEM, "corridor: out of memory");
         return NULL;
     }
     for (int i = 0; i < n; i++) {
@@ -143,12 +144,12 @@ double occ_rating_corridor_range(const occ_corridor *c, const double *sim, int i
 int occ_rating_check_corridor(const occ_corridor *c, char *err, size_t errlen)
 {
     if (!c || c->n < 1 || !c->t || !c->center || !c->inner_lo || !c->inner_hi || !c->outer_lo || !c->outer_hi)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "corridor: empty corridor");
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "corridor: empty corridor");
     for (int i = 0; i < c->n; i++) {
         double b[4] = {c->outer_lo[i], c->inner_lo[i], c->inner_hi[i], c->outer_hi[i]};
         if (!(isfinite(b[0]) && isfinite(b[3]) && isfinite(c->center[i]) && b[0] <= b[1] && b[1] <= b[2] &&
               b[2] <= b[3]))
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+            return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                    "corridor: sample %d: bounds must be finite with outer_lo <= inner_lo <= "
                                    "inner_hi <= outer_hi",
                                    i);
@@ -166,7 +167,7 @@ int occ_corridor_score(const occ_corridor *c, const double *sim, double exponent
     if (st)
         return st;
     if (!(exponent > 0 && isfinite(exponent)))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "corridor score: exponent must be > 0 (%g)",
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "corridor score: exponent must be > 0 (%g)",
                                exponent);
     *score = occ_rating_corridor_range(c, sim, 0, c->n - 1, exponent);
     return 0;
@@ -269,14 +270,14 @@ static void arc_statistics(const double *pts, int k, int P, double *v, occ_arcge
 static int check_arc_input(const occ_time_curve *s, int k, int P, char *err, size_t errlen)
 {
     if (P < 2)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "arcgen: n_points must be >= 2 (%d)", P);
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "arcgen: n_points must be >= 2 (%d)", P);
     if (k < 2)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "arcgen: %d subjects (at least 2 needed)", k);
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "arcgen: %d subjects (at least 2 needed)", k);
     char who[48];
     for (int j = 0; j < k; j++) {
         snprintf(who, sizeof who, "arcgen: subject %d", j);
         if (s[j].n < 2)
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "%s: %d samples (at least 2 needed)", who,
+            return occ_errf(err, errlen, OCC_RATING_EINVAL, "%s: %d samples (at least 2 needed)", who,
                                    s[j].n);
         int st = occ_rating_check_finite(s[j].t, s[j].n, who, err, errlen);
         if (!st)
@@ -297,7 +298,7 @@ occ_arcgen *occ_arcgen_create(const occ_time_curve *subjects, int k, const occ_a
     double ex, ey;
     mean_extent(subjects, k, &ex, &ey);
     if (!(ex > 0 && ey > 0)) {
-        occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "arcgen: the subjects have no extent in %s",
+        occ_errf(err, errlen, OCC_RATING_EINVAL, "arcgen: the subjects have no extent in %s",
                         ex > 0 ? "y" : "time");
         return NULL;
     }
@@ -309,10 +310,10 @@ occ_arcgen *occ_arcgen_create(const occ_time_curve *subjects, int k, const occ_a
     double *work = malloc(((size_t)max_n + k) * sizeof *work);
     int st = (!a || !pts || !work) ? OCC_RATING_ENOMEM : 0;
     if (st)
-        occ_rating_fail(err, errlen, st, "arcgen: out of memory");
+        occ_errf(err, errlen, st, "arcgen: out of memory");
     for (int j = 0; j < k && !st; j++)
         if (arc_resample(&subjects[j], ex, ey, P, pts + (size_t)j * P, pts + ((size_t)k + j) * P, work))
-            st = occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "arcgen: subject %d has no arc length", j);
+            st = occ_errf(err, errlen, OCC_RATING_EINVAL, "arcgen: subject %d has no arc length", j);
     if (!st)
         arc_statistics(pts, k, P, work, a);
     free(pts);
@@ -374,10 +375,10 @@ int occ_arcgen_envelope(const occ_arcgen *a, double k_sd, const double *t, int n
                         char *err, size_t errlen)
 {
     if (!(isfinite(k_sd) && k_sd >= 0))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "arcgen envelope: k_sd must be >= 0 (%g)",
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "arcgen envelope: k_sd must be >= 0 (%g)",
                                k_sd);
     if (n < 1)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "arcgen envelope: empty grid");
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "arcgen envelope: empty grid");
     int st = occ_rating_check_finite(t, n, "arcgen envelope: grid", err, errlen);
     if (st)
         return st;
@@ -391,7 +392,7 @@ int occ_arcgen_envelope(const occ_arcgen *a, double k_sd, const double *t, int n
         add_sweep(a, p, k_sd, t, n, lo, hi);
     for (int i = 0; i < n; i++)
         if (lo[i] > hi[i])
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+            return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                    "arcgen envelope: time %.9g is outside the corridor's extent", t[i]);
     return 0;
 }
@@ -402,7 +403,7 @@ static int average_at(const occ_arcgen *a, const double *t, int n, double *out, 
 {
     for (int p = 0; p + 1 < a->n; p++)
         if (a->x[p + 1] < a->x[p])
-            return occ_rating_fail(
+            return occ_errf(
                 err, errlen, OCC_RATING_EINVAL,
                 "arcgen corridor: the characteristic average goes back in time at position %d "
                 "(not a time history)",
@@ -410,7 +411,7 @@ static int average_at(const occ_arcgen *a, const double *t, int n, double *out, 
     int p = 0;
     for (int i = 0; i < n; i++) {
         if (t[i] < a->x[0] || t[i] > a->x[a->n - 1])
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+            return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                    "arcgen corridor: time %.9g is outside the average's %.9g to %.9g s", t[i],
                                    a->x[0], a->x[a->n - 1]);
         if (i > 0 && t[i] < t[i - 1])
@@ -434,7 +435,7 @@ occ_corridor *occ_corridor_arcgen_create(const occ_arcgen *a, const double *t, i
         return NULL;
     occ_corridor *c = corridor_alloc(n);
     if (!c) {
-        occ_rating_fail(err, errlen, OCC_RATING_ENOMEM, "arcgen corridor: out of memory");
+        occ_errf(err, errlen, OCC_RATING_ENOMEM, "arcgen corridor: out of memory");
         return NULL;
     }
     memcpy(c->t, t, (size_t)n * sizeof *t);
@@ -502,7 +503,7 @@ int occ_rate_subjects(occ_rating_metric metric, const occ_rating_defs *defs, con
                       char *err, size_t errlen)
 {
     if (k < 1)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "rate subjects: no subjects");
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "rate subjects: no subjects");
     int max_n = 0;
     for (int j = 0; j < k; j++)
         max_n = subjects[j].n > max_n ? subjects[j].n : max_n;
@@ -511,7 +512,7 @@ int occ_rate_subjects(occ_rating_metric metric, const occ_rating_defs *defs, con
     if (!buf || !r) {
         free(buf);
         free(r);
-        return occ_rating_fail(err, errlen, OCC_RATING_ENOMEM, "rate subjects: out of memory");
+        return occ_errf(err, errlen, OCC_RATING_ENOMEM, "rate subjects: out of memory");
     }
     int st = 0;
     for (int j = 0; j < k && !st; j++)

@@ -2,21 +2,10 @@
  * (shared/SCIENCE.md 6.6); definitions in occusim/falling_head.h. Self-contained: it uses
  * only libm. */
 #include "occusim/falling_head.h"
+#include "util/errf.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
-
-static int fh_fail(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (err && errlen) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return 1;
-}
 
 occ_falling_head_def occ_falling_head_def_default(void)
 {
@@ -57,7 +46,7 @@ static double interp(const double *x, int n, double t0, double h, double tq)
 static int check_series(const double *x, int n, const char *what, char *err, size_t errlen)
 {
     for (int i = 0; i < n; i++)
-        if (!isfinite(x[i])) return fh_fail(err, errlen, "falling head: %s[%d] is not finite", what, i);
+        if (!isfinite(x[i])) return occ_errf(err, errlen, 1, "falling head: %s[%d] is not finite", what, i);
     return 0;
 }
 
@@ -92,37 +81,37 @@ int occ_falling_head_analyse(const occ_falling_head_input *in, const occ_falling
                              double *Fx, double *Fy, double *Mnet, occ_falling_head_result *res,
                              char *err, size_t errlen)
 {
-    if (!in || !def || !res) return fh_fail(err, errlen, "falling head: NULL argument");
+    if (!in || !def || !res) return occ_errf(err, errlen, 1, "falling head: NULL argument");
     if (!in->t || !in->x || !in->y || !in->phi)
-        return fh_fail(err, errlen, "falling head: t, x, y and phi are required");
+        return occ_errf(err, errlen, 1, "falling head: t, x, y and phi are required");
     if ((in->jx == NULL) != (in->jy == NULL))
-        return fh_fail(err, errlen, "falling head: give both jx and jy or neither");
+        return occ_errf(err, errlen, 1, "falling head: give both jx and jy or neither");
     int n = in->n;
-    if (n < 4) return fh_fail(err, errlen, "falling head: need at least 4 samples (got %d)", n);
+    if (n < 4) return occ_errf(err, errlen, 1, "falling head: need at least 4 samples (got %d)", n);
     if (!(isfinite(def->mass) && def->mass > 0))
-        return fh_fail(err, errlen, "falling head: mass must be > 0 (got %g)", def->mass);
+        return occ_errf(err, errlen, 1, "falling head: mass must be > 0 (got %g)", def->mass);
     if (!(isfinite(def->inertia) && def->inertia >= 0))
-        return fh_fail(err, errlen, "falling head: inertia must be >= 0 (got %g)", def->inertia);
+        return occ_errf(err, errlen, 1, "falling head: inertia must be >= 0 (got %g)", def->inertia);
     double gn = hypot(def->gravity[0], def->gravity[1]);
-    if (!(isfinite(gn) && gn > 0)) return fh_fail(err, errlen, "falling head: gravity must be non-zero");
+    if (!(isfinite(gn) && gn > 0)) return occ_errf(err, errlen, 1, "falling head: gravity must be non-zero");
     double win = def->stiffness_window;
-    if (!(isfinite(win) && win > 0)) return fh_fail(err, errlen, "falling head: stiffness_window must be > 0");
+    if (!(isfinite(win) && win > 0)) return occ_errf(err, errlen, 1, "falling head: stiffness_window must be > 0");
     const double *chk[] = {in->t, in->x, in->y, in->phi, in->ax, in->ay, in->alpha, in->jx, in->jy};
     const char *names[] = {"t", "x", "y", "phi", "ax", "ay", "alpha", "jx", "jy"};
     for (int k = 0; k < 9; k++)
         if (chk[k] && check_series(chk[k], n, names[k], err, errlen)) return 1;
     const double *t = in->t;
     double h = (t[n - 1] - t[0]) / (n - 1);
-    if (!(h > 0)) return fh_fail(err, errlen, "falling head: time must increase");
+    if (!(h > 0)) return occ_errf(err, errlen, 1, "falling head: time must increase");
     for (int i = 1; i < n; i++)
         if (fabs(t[i] - t[i - 1] - h) > 1e-6 * h)
-            return fh_fail(err, errlen, "falling head: time is not uniform at sample %d", i);
+            return occ_errf(err, errlen, 1, "falling head: time is not uniform at sample %d", i);
     double t_rel = def->t_release;
     double t_end = def->t_end > 0 ? def->t_end : t[n - 1];
     if (t_rel < t[0] - 1e-9 * h || t_rel > t[n - 1])
-        return fh_fail(err, errlen, "falling head: t_release %g is outside the record [%g, %g]", t_rel,
+        return occ_errf(err, errlen, 1, "falling head: t_release %g is outside the record [%g, %g]", t_rel,
                        t[0], t[n - 1]);
-    if (t_end <= t_rel) return fh_fail(err, errlen, "falling head: t_end must follow t_release");
+    if (t_end <= t_rel) return occ_errf(err, errlen, 1, "falling head: t_end must follow t_release");
 
     double ex = def->gravity[0] / gn, ey = def->gravity[1] / gn;
     double x0 = interp(in->x, n, t[0], h, t_rel), y0 = interp(in->y, n, t[0], h, t_rel);
@@ -159,9 +148,9 @@ int occ_falling_head_analyse(const occ_falling_head_input *in, const occ_falling
             nf++;
         }
     }
-    if (nf < 3) return fh_fail(err, errlen, "falling head: fewer than 3 samples in the stiffness window");
+    if (nf < 3) return occ_errf(err, errlen, 1, "falling head: fewer than 3 samples in the stiffness window");
     double vpp = spp - sp * sp / nf, vpm = spm - sp * sm / nf, vmm = smm - sm * sm / nf;
-    if (!(vpp > 0)) return fh_fail(err, errlen, "falling head: phi does not change in the stiffness window");
+    if (!(vpp > 0)) return occ_errf(err, errlen, 1, "falling head: phi does not change in the stiffness window");
     r.S = -vpm / vpp;
     r.S_r2 = vmm > 0 ? vpm * vpm / (vpp * vmm) : 1.0;
     r.n_fit = nf;

@@ -9,6 +9,7 @@
  * radius r gives ln(1e-12) / ln(r) samples, plus margin for the double pole's t r^t), or the
  * whole record if that is shorter. */
 #include "analysis/an_common.h"
+#include "util/errf.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -19,13 +20,13 @@
 static int cfc_section(double cfc, double dt, occ_an_biquad *q, char *err, size_t errlen)
 {
     if (!(cfc > 0) || !isfinite(cfc))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "CFC filter: class must be > 0 (got %g)", cfc);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "CFC filter: class must be > 0 (got %g)", cfc);
     int rc = occ_an_check_dt(dt, "CFC filter", err, errlen);
     if (rc)
         return rc;
     double wd = 2 * OCC_AN_PI * cfc * J211_DESIGN_FACTOR;
     if (!(wd * dt < OCC_AN_PI))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "CFC filter: class %g needs a sampling rate above %g Hz (got %g Hz)", cfc,
                            2 * J211_DESIGN_FACTOR * cfc, 1 / dt);
     double wa = tan(0.5 * wd * dt);
@@ -69,7 +70,7 @@ static void run_pass(const occ_an_biquad *q, double *e, long m, int dir)
 int occ_cfc_filter(const double *x, int n, double dt, double cfc, double *y, char *err, size_t errlen)
 {
     if (n < 1 || !x || !y)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "CFC filter: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "CFC filter: need 1 sample, got %d", n);
     occ_an_biquad q;
     int rc = cfc_section(cfc, dt, &q, err, errlen);
     if (!rc)
@@ -82,7 +83,7 @@ int occ_cfc_filter(const double *x, int n, double dt, double cfc, double *y, cha
     long m = n + 2 * pad;
     double *e = malloc((size_t)m * sizeof *e);
     if (!e)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "CFC filter: out of memory (%ld samples)", m);
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "CFC filter: out of memory (%ld samples)", m);
     /* point reflection about each end sample */
     for (long i = 0; i < n; i++)
         e[pad + i] = x[i];

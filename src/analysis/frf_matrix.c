@@ -7,6 +7,7 @@
  * and solves H G_xx = G_yx by Gaussian elimination with partial pivoting (G_xx is inverted
  * explicitly, n_in is small, which also gives its 1-norm condition number). */
 #include "analysis/an_common.h"
+#include "util/errf.h"
 
 #include <fftw3.h> /* before complex.h: fftw_complex stays double[2] */
 
@@ -135,9 +136,9 @@ static int check_runs(const occ_frf_run *runs, int n_in, int n_out, int p_len, i
     for (int j = 0; j < n_in; j++) {
         const occ_frf_run *r = &runs[j];
         if (!r->in || !r->out || r->n < 1)
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "transfer matrix: run %d has no channels", j);
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "transfer matrix: run %d has no channels", j);
         if (r->n / p_len - skip < 1)
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                                "transfer matrix: run %d: %d samples hold %d whole periods of %d; need %d",
                                j, r->n, r->n / p_len, p_len, skip + 1);
         for (int c = 0; c < n_in + n_out; c++) {
@@ -146,7 +147,7 @@ static int check_runs(const occ_frf_run *runs, int n_in, int n_out, int p_len, i
             snprintf(what, sizeof what, "transfer matrix: run %d %s %d", j, c < n_in ? "input" : "output",
                      c < n_in ? c : c - n_in);
             if (!x)
-                return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "%s is missing", what);
+                return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "%s is missing", what);
             int rc = occ_an_check_finite(x, r->n, 1, what, err, errlen);
             if (rc)
                 return rc;
@@ -202,7 +203,7 @@ static int finish_siso_run(occ_frf_matrix *m, const accum *a, int j, const doubl
     for (int k = 0; k < m->n_freq; k++) {
         double sxx = a->s_ll[(size_t)k * n_in + j];
         if (!(sxx > 0))
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                                "transfer matrix: run %d has no input %d at %.9g Hz", j, j, freqs[k]);
         for (int i = 0; i < n_out; i++) {
             cplx sxy = a->s_xy[(size_t)k * n_out + i];
@@ -250,14 +251,14 @@ static int finish_mimo(occ_frf_matrix *m, const accum *a, const double *freqs, c
     int n_in = m->n_in, n_out = m->n_out;
     cplx *g = malloc(sizeof(cplx) * (size_t)n_in * n_in * 2);
     if (!g)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "transfer matrix: out of memory");
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "transfer matrix: out of memory");
     cplx *inv = g + (size_t)n_in * n_in;
     int rc = 0;
     for (int k = 0; k < m->n_freq && !rc; k++) {
         memcpy(g, a->g_xx + (size_t)k * n_in * n_in, sizeof(cplx) * (size_t)n_in * n_in);
         double rcond = invert(g, inv, n_in);
         if (!(rcond >= 1e-12)) {
-            rc = occ_an_fail(err, errlen, OCC_ANALYSIS_ENUM,
+            rc = occ_errf(err, errlen, OCC_ANALYSIS_ENUM,
                              "transfer matrix: the inputs do not span all %d directions at %.9g Hz "
                              "(reciprocal condition %.3g)", n_in, freqs[k], rcond);
             break;
@@ -289,17 +290,17 @@ int occ_frf_matrix_estimate(const occ_frf_run *runs, int n_in, int n_out, double
                             size_t errlen)
 {
     if (!out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "transfer matrix: no output");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "transfer matrix: no output");
     memset(out, 0, sizeof *out);
     if (!runs || !def || n_in < 1 || n_out < 1)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "transfer matrix: need runs, a definition, >= 1 input and >= 1 output (got %d, %d)",
                            n_in, n_out);
     if (estimator != OCC_FRF_SISO && estimator != OCC_FRF_MIMO)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "transfer matrix: unknown estimator %d", (int)estimator);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "transfer matrix: unknown estimator %d", (int)estimator);
     int *bins = malloc(sizeof(int) * (size_t)(n_freq > 0 ? n_freq : 1));
     if (!bins)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "transfer matrix: out of memory");
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "transfer matrix: out of memory");
     int p_len = 0;
     int rc = occ_an_multisine_plan(def, dt, freqs, n_freq, &p_len, bins, err, errlen);
     if (!rc)
@@ -331,7 +332,7 @@ int occ_frf_matrix_estimate(const occ_frf_run *runs, int n_in, int n_out, double
     if (!a.s_ll || !a.s_yy || !a.s_xy || !a.xp || !a.yp ||
         (estimator == OCC_FRF_MIMO && (!a.g_xx || !a.g_yx)) || !plan ||
         matrix_alloc(out, n_in, n_out, n_freq) != 0)
-        rc = occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "transfer matrix: out of memory");
+        rc = occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "transfer matrix: out of memory");
 
     for (int j = 0; j < n_in && !rc; j++) {
         const occ_frf_run *r = &runs[j];

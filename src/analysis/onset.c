@@ -10,6 +10,7 @@
  * baseline mean of the raw signal) removed before rectification, and a causal window ending
  * at the tested sample. */
 #include "analysis/an_common.h"
+#include "util/errf.h"
 
 #include <math.h>
 #include <string.h>
@@ -31,12 +32,12 @@ int occ_onset_detect(const double *x, int n, double t0, double dt, const occ_ons
                      char *err, size_t errlen)
 {
     if (!out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "onset: no output");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "onset: no output");
     memset(out, 0, sizeof *out);
     out->index = -1;
     out->time = NAN;
     if (n < 1 || !x)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "onset: need samples, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "onset: need samples, got %d", n);
     occ_onset_def d = def ? *def : occ_onset_def_default();
     int rc = occ_an_check_dt(dt, "onset", err, errlen);
     if (!rc)
@@ -44,22 +45,22 @@ int occ_onset_detect(const double *x, int n, double t0, double dt, const occ_ons
     if (rc)
         return rc;
     if (!isfinite(t0) || !isfinite(d.h) || d.h < 0 || !isfinite(d.min_delta) || d.min_delta < 0)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "onset: h and min_delta must be >= 0 (got %g, %g)",
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "onset: h and min_delta must be >= 0 (got %g, %g)",
                            d.h, d.min_delta);
     /* baseline samples [b0, b1) and window length in samples */
     double fb0 = d.baseline_start / dt, fb1 = d.baseline_end / dt, fw = d.window / dt;
     if (!isfinite(fb0) || !isfinite(fb1) || fb0 < 0 || !(fb1 > fb0) || fb1 > n + 0.5)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "onset: baseline [%g, %g] s must be an interval inside the record (%g s)",
                            d.baseline_start, d.baseline_end, n * dt);
     long b0 = lround(fb0), b1 = lround(fb1);
     if (b1 > n)
         b1 = n;
     if (b1 - b0 < 2)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "onset: the baseline holds %ld samples, need 2",
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "onset: the baseline holds %ld samples, need 2",
                            b1 - b0);
     if (!isfinite(fw) || lround(fw) < 1 || fw > 2e9)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "onset: window %g s must be at least one step", d.window);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "onset: window %g s must be at least one step", d.window);
     long w = lround(fw);
 
     /* offset and baseline statistics of the rectified signal */

@@ -1,30 +1,19 @@
 /* rating_common.c - grid checks, resampling onto a reference grid, the metric dispatch, and the
  * helpers shared by the rating files. */
 #include "analysis/rating_common.h"
+#include "util/errf.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-
-int occ_rating_fail(char *err, size_t errlen, int status, const char *fmt, ...)
-{
-    if (err && errlen) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return status;
-}
 
 int occ_rating_check_finite(const double *x, int n, const char *what, char *err, size_t errlen)
 {
     for (int i = 0; i < n; i++) {
         if (!isfinite(x[i]))
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "%s: sample %d is not finite", what, i);
+            return occ_errf(err, errlen, OCC_RATING_EINVAL, "%s: sample %d is not finite", what, i);
         if (fabs(x[i]) > OCC_RATING_MAX_ABS)
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+            return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                    "%s: sample %d (%g) exceeds %g in magnitude (squares would overflow)", what,
                                    i, x[i], OCC_RATING_MAX_ABS);
     }
@@ -94,13 +83,13 @@ int occ_rating_check_grid(const double *t, int n, double rel_tol, const char *na
 {
     const char *who = name ? name : "time";
     if (n < 2)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "%s: %d samples (at least 2 needed)", who, n);
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "%s: %d samples (at least 2 needed)", who, n);
     int st = occ_rating_check_finite(t, n, who, err, errlen);
     if (st)
         return st;
     for (int i = 1; i < n; i++)
         if (!(t[i] > t[i - 1]))
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+            return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                    "%s: sample %d: time %.9g is not after %.9g", who, i, t[i], t[i - 1]);
     if (rel_tol <= 0)
         return 0;
@@ -109,7 +98,7 @@ int occ_rating_check_grid(const double *t, int n, double rel_tol, const char *na
     for (int i = 1; i < n; i++) {
         double h = t[i] - t[i - 1];
         if (fabs(h - mean) > rel_tol * mean)
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+            return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                    "%s: sample %d: time step %.9g differs from the mean step %.9g by more "
                                    "than %g %% (ratings need a uniform grid)",
                                    who, i, h, mean, 100 * rel_tol);
@@ -135,7 +124,7 @@ int occ_rating_resample(const occ_time_curve *ref, const occ_time_curve *sim, in
     while (i1 >= 0 && ref->t[i1] > hi)
         i1--;
     if (i1 - i0 + 1 < 2)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "the curves overlap in %d reference samples (reference %.9g to %.9g s, "
                                "simulation %.9g to %.9g s; at least 2 needed)",
                                i1 >= i0 ? i1 - i0 + 1 : 0, ref->t[0], ref->t[ref->n - 1], sim->t[0],
@@ -191,5 +180,5 @@ int occ_rate(occ_rating_metric metric, const occ_rating_defs *defs, const double
         out->value = out->russell.RC;
         return st;
     }
-    return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "unknown rating metric %d", (int)metric);
+    return occ_errf(err, errlen, OCC_RATING_EINVAL, "unknown rating metric %d", (int)metric);
 }

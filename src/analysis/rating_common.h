@@ -5,13 +5,11 @@
 
 #include <stddef.h>
 
+#include "util/errf.h"
+
 #include "occusim/rating.h"
 
 #define OCC_RATING_PI 3.14159265358979323846
-
-/* Writes a formatted message into err (if err and errlen); returns `status`. */
-int occ_rating_fail(char *err, size_t errlen, int status, const char *fmt, ...)
-    __attribute__((format(printf, 4, 5)));
 
 /* Largest magnitude accepted in a curve: squares and their sums over up to 1e8 samples stay
  * finite in double precision. */

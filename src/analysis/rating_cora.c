@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "analysis/rating_common.h"
+#include "util/errf.h"
 
 occ_cora_def occ_cora_def_default(void)
 {
@@ -41,27 +42,27 @@ static int check_def(const occ_cora_def *d, int n, char *err, size_t errlen)
                           d->k_p,     d->g_v,     d->g_g,    d->g_p,         d->g_1, d->g_2};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
         if (!isfinite(all[i]))
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "cora: definition values must be finite");
+            return occ_errf(err, errlen, OCC_RATING_EINVAL, "cora: definition values must be finite");
     if (!(d->a_thres > 0 && d->a_thres <= 1 && d->b_thres > 0 && d->b_thres <= 1))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "cora: a_thres and b_thres must be in (0, 1]");
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "cora: a_thres and b_thres must be in (0, 1]");
     if (!(d->a_eval >= 0 && d->b_delta_end >= 0))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "cora: a_eval and b_delta_end must be >= 0");
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "cora: a_eval and b_delta_end must be >= 0");
     int explicit_interval = d->i_start != -1 || d->i_end != -1;
     if (explicit_interval && !(d->i_start >= 0 && d->i_end < n && d->i_end - d->i_start >= 2))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "cora: interval [%d, %d] must lie in [0, %d] and hold at least 3 samples",
                                d->i_start, d->i_end, n - 1);
     if (!(d->a0 > 0 && d->a0 < d->b0 && d->k > 0))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "cora: need 0 < a0 < b0 and k > 0");
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "cora: need 0 < a0 < b0 and k > 0");
     if (!(d->d_min >= 0 && d->d_min < d->d_max && d->d_max <= 1 && d->int_min > 0 && d->int_min <= 1))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "cora: need 0 <= d_min < d_max <= 1 and 0 < int_min <= 1");
     if (!(d->k_v > 0 && d->k_g > 0 && d->k_p > 0))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "cora: the exponents k_v, k_g, k_p must be > 0");
     if (!(d->g_v >= 0 && d->g_g >= 0 && d->g_p >= 0 && d->g_v + d->g_g + d->g_p > 0 && d->g_1 >= 0 &&
           d->g_2 >= 0 && d->g_1 + d->g_2 > 0))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "cora: weights must be >= 0 with positive sums");
     return 0;
 }
@@ -165,7 +166,7 @@ static int prepare(const double *ref, const double *sim, int n, const occ_cora_d
 {
     memset(out, 0, sizeof *out);
     if (n < 3)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "cora: %d samples (at least 3 needed)", n);
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "cora: %d samples (at least 3 needed)", n);
     int st = check_def(d, n, err, errlen);
     if (!st)
         st = occ_rating_check_finite(ref, n, "cora: reference", err, errlen);
@@ -174,14 +175,14 @@ static int prepare(const double *ref, const double *sim, int n, const occ_cora_d
     if (st)
         return st;
     if (occ_rating_max_abs(ref, n) == 0)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "cora: the reference is zero everywhere");
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "cora: the reference is zero everywhere");
     interval(ref, n, d, &out->i_start, &out->i_end);
     int N = out->i_end - out->i_start + 1;
     if (N < 3)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "cora: the interval of evaluation holds %d samples (at least 3 needed)", N);
     if (occ_rating_max_abs(ref + out->i_start, N) == 0)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "cora: the reference is zero over the interval");
     cross_method(ref + out->i_start, sim + out->i_start, N, d, out);
     return 0;

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "analysis/rating_common.h"
+#include "util/errf.h"
 
 /* A segment whose variance is below (FLAT_REL * max|curve|)^2 counts as constant: its Pearson
  * correlation is taken as 0. Rounding in the segment means leaves a variance of order
@@ -58,24 +59,24 @@ static int check_def(const occ_iso18571_def *d, char *err, size_t errlen)
                           d->eps_s, d->ks, d->band, d->w_z,   d->w_p, d->w_m,   d->w_s};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
         if (!isfinite(all[i]))
-            return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+            return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                    "iso18571: definition values must be finite");
     if (!(d->a0 > 0 && d->a0 < d->b0))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "iso18571: need 0 < a0 < b0 (a0 %g, b0 %g)",
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "iso18571: need 0 < a0 < b0 (a0 %g, b0 %g)",
                                d->a0, d->b0);
     if (!(d->kz > 0 && d->kp > 0 && d->km > 0 && d->ks > 0))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "iso18571: the exponents kz, kp, km, ks must be > 0");
     if (!(d->eps_p >= 0 && d->eps_p < 1))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "iso18571: eps_p must be in [0, 1) (%g)",
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "iso18571: eps_p must be in [0, 1) (%g)",
                                d->eps_p);
     if (!(d->eps_m > 0 && d->eps_s > 0))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "iso18571: eps_m and eps_s must be > 0");
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "iso18571: eps_m and eps_s must be > 0");
     if (!(d->band > 0 && d->band <= 1))
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "iso18571: band must be in (0, 1] (%g)",
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "iso18571: band must be in (0, 1] (%g)",
                                d->band);
     if (!(d->w_z >= 0 && d->w_p >= 0 && d->w_m >= 0 && d->w_s >= 0) || d->w_z + d->w_p + d->w_m + d->w_s <= 0)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "iso18571: weights must be >= 0 with a positive sum");
     return 0;
 }
@@ -191,7 +192,7 @@ static int dtw_sums(const double *c, const double *t, int n, int w, double *sum_
     if (!dir || !rows) {
         free(dir);
         free(rows);
-        return occ_rating_fail(err, errlen, OCC_RATING_ENOMEM,
+        return occ_errf(err, errlen, OCC_RATING_ENOMEM,
                                "iso18571: out of memory for the DTW path (%zu cells)", cells);
     }
     /* each row: a sentinel before slot 0 and one after the last slot */
@@ -315,7 +316,7 @@ int occ_iso18571(const double *ref, const double *sim, int n, const occ_iso18571
     occ_iso18571_def d = def ? *def : occ_iso18571_def_default();
     memset(out, 0, sizeof *out);
     if (n < 2)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "iso18571: %d samples (at least 2 needed)", n);
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "iso18571: %d samples (at least 2 needed)", n);
     int st = check_def(&d, err, errlen);
     if (!st)
         st = occ_rating_check_finite(ref, n, "iso18571: reference", err, errlen);
@@ -325,12 +326,12 @@ int occ_iso18571(const double *ref, const double *sim, int n, const occ_iso18571
         return st;
     double t_norm = occ_rating_max_abs(ref, n);
     if (t_norm == 0)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "iso18571: the reference is zero everywhere (the corridors scale with its "
                                "largest magnitude)");
     double *work = malloc(4 * ((size_t)n + 1) * sizeof *work);
     if (!work)
-        return occ_rating_fail(err, errlen, OCC_RATING_ENOMEM, "iso18571: out of memory");
+        return occ_errf(err, errlen, OCC_RATING_ENOMEM, "iso18571: out of memory");
     out->Z = occ_rating_corridor_symmetric(ref, sim, n, d.a0 * t_norm, d.b0 * t_norm, d.kz);
     rate_phase(ref, sim, n, &d, work, out);
     st = rate_overlap(ref, sim, n, &d, work, out, err, errlen);

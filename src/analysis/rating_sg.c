@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "analysis/rating_common.h"
+#include "util/errf.h"
 
 /* psi_mm = sum m^2, psi_cc = sum c^2, psi_mc = sum m c. */
 typedef struct psi_sums {
@@ -15,7 +16,7 @@ static int psi(const double *m, const double *c, int n, const char *who, psi_sum
                size_t errlen)
 {
     if (n < 1)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL, "%s: %d samples (at least 1 needed)", who, n);
+        return occ_errf(err, errlen, OCC_RATING_EINVAL, "%s: %d samples (at least 1 needed)", who, n);
     int st = occ_rating_check_finite(m, n, "measured curve", err, errlen);
     if (!st)
         st = occ_rating_check_finite(c, n, "computed curve", err, errlen);
@@ -28,7 +29,7 @@ static int psi(const double *m, const double *c, int n, const char *who, psi_sum
         p->mc += m[i] * c[i];
     }
     if (p->mm == 0 || p->cc == 0)
-        return occ_rating_fail(err, errlen, OCC_RATING_EINVAL,
+        return occ_errf(err, errlen, OCC_RATING_EINVAL,
                                "%s: the %s curve is zero everywhere (the errors are undefined)", who,
                                p->mm == 0 ? "measured" : "computed");
     return 0;

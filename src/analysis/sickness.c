@@ -30,6 +30,7 @@
  * order lag 1 / (tau_I s + 1)^2 is discretised exactly for an input held constant over each
  * interval at the mean of H at its two ends. */
 #include "analysis/an_common.h"
+#include "util/errf.h"
 
 #include <math.h>
 #include <string.h>
@@ -75,7 +76,7 @@ static int check_def(const occ_svc_def *d, char *err, size_t errlen)
     };
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++)
         if (!isfinite(p[i].v) || (p[i].strict ? !(p[i].v > 0) : !(p[i].v >= 0)))
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "SVC model: %s must be %s (got %g)", p[i].name,
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "SVC model: %s must be %s (got %g)", p[i].name,
                                p[i].strict ? "> 0" : ">= 0", p[i].v);
     return 0;
 }
@@ -151,7 +152,7 @@ int occ_svc_msi(const double *conflict, int n, double dt, const occ_svc_def *def
                 char *err, size_t errlen)
 {
     if (n < 1 || !conflict)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "SVC MSI: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "SVC MSI: need 1 sample, got %d", n);
     occ_svc_def d = def ? *def : occ_svc_def_default();
     int rc = check_def(&d, err, errlen);
     if (!rc)
@@ -249,7 +250,7 @@ int occ_svc_run(const double *f, const double *omega, int n, double dt, const oc
                 char *err, size_t errlen)
 {
     if (n < 1 || !f || !omega)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "SVC model: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "SVC model: need 1 sample, got %d", n);
     occ_svc_def d = def ? *def : occ_svc_def_default();
     occ_svc_out none;
     memset(&none, 0, sizeof none);
@@ -265,7 +266,7 @@ int occ_svc_run(const double *f, const double *omega, int n, double dt, const oc
         return rc;
     double g0 = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
     if (!(g0 > 0))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "SVC model: the specific force at the first sample is zero (the head must be at rest)");
     /* the at-rest equilibrium under f(0): v_s = v_hat = g = f(0), integral f(0) / K_vc */
     double x[SVC_N];

@@ -5,6 +5,7 @@
  * measurements, so the plan and hence the rounding are the same on every run), created once
  * a call and executed for each segment or period on buffers allocated once a call. */
 #include "analysis/an_common.h"
+#include "util/errf.h"
 
 #include <fftw3.h>
 #include <math.h>
@@ -44,14 +45,14 @@ static void rfft_free(rfft *f)
 int occ_dft_real(const double *x, int n, double *re, double *im, char *err, size_t errlen)
 {
     if (n < 1 || !x || !re || !im)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "DFT: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "DFT: need 1 sample, got %d", n);
     int rc = occ_an_check_finite(x, n, 1, "DFT", err, errlen);
     if (rc)
         return rc;
     rfft f;
     if (rfft_init(&f, n) != 0) {
         rfft_free(&f);
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "DFT: cannot plan a transform of %d samples", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "DFT: cannot plan a transform of %d samples", n);
     }
     memcpy(f.in, x, sizeof(double) * (size_t)n);
     fftw_execute(f.plan);
@@ -108,16 +109,16 @@ static int welch_check(const double *x, int n, double dt, const occ_welch_def *d
     if (rc)
         return rc;
     if (!x || n < 2)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: need 2 samples, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: need 2 samples, got %d", n);
     if (d->window != OCC_WINDOW_HANN && d->window != OCC_WINDOW_RECT)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: unknown window %d", (int)d->window);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: unknown window %d", (int)d->window);
     if (d->detrend != OCC_DETREND_MEAN && d->detrend != OCC_DETREND_NONE)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: unknown detrend %d", (int)d->detrend);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: unknown detrend %d", (int)d->detrend);
     if (!(d->overlap >= 0 && d->overlap < 1))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: overlap must be in [0, 1) (got %g)", d->overlap);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: overlap must be in [0, 1) (got %g)", d->overlap);
     *seg = d->segment > 0 ? d->segment : (int)(n / 4.5);
     if (*seg < 2 || *seg > n)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "Welch: segment of %d samples does not fit %d samples (need 2 .. n)", *seg, n);
     *step = *seg - (int)lround(d->overlap * *seg);
     if (*step < 1)
@@ -129,7 +130,7 @@ int occ_welch(const double *x, const double *y, int n, double dt, const occ_welc
               occ_xspec *out, char *err, size_t errlen)
 {
     if (!out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: no output");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "Welch: no output");
     memset(out, 0, sizeof *out);
     occ_welch_def d = def ? *def : occ_welch_def_default();
     int seg = 0, step = 0;
@@ -160,7 +161,7 @@ int occ_welch(const double *x, const double *y, int n, double dt, const occ_welc
         rfft_free(&fy);
         free(w);
         occ_xspec_free(out);
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "Welch: out of memory (segment %d)", seg);
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "Welch: out of memory (segment %d)", seg);
     }
     /* window and its power sum U */
     double u = 0;
@@ -237,7 +238,7 @@ static int frf_alloc(occ_frf *r, int n, char *err, size_t errlen)
     r->coherence = malloc(sizeof(double) * (size_t)n);
     if (!r->f || !r->re || !r->im || !r->gain || !r->phase || !r->coherence) {
         occ_frf_free(r);
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "FRF: out of memory (%d lines)", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "FRF: out of memory (%d lines)", n);
     }
     r->n = n;
     return 0;
@@ -246,10 +247,10 @@ static int frf_alloc(occ_frf *r, int n, char *err, size_t errlen)
 int occ_frf_from_xspec(const occ_xspec *s, int unwrap, occ_frf *out, char *err, size_t errlen)
 {
     if (!out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "FRF: no output");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "FRF: no output");
     memset(out, 0, sizeof *out);
     if (!s || s->n_freq < 1 || !s->gxx || !s->gyy || !s->gxy_re || !s->gxy_im)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "FRF: the spectra were computed without y");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "FRF: the spectra were computed without y");
     int rc = frf_alloc(out, s->n_freq, err, errlen);
     if (rc)
         return rc;
@@ -278,7 +279,7 @@ int occ_frf_welch(const double *x, const double *y, int n, double dt, const occ_
     if (out)
         memset(out, 0, sizeof *out);
     if (!y)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "FRF: no output signal y");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "FRF: no output signal y");
     occ_xspec s;
     int rc = occ_welch(x, y, n, dt, def, &s, err, errlen);
     if (rc)
@@ -308,25 +309,25 @@ int occ_an_multisine_plan(const occ_multisine_def *d, double dt, const double *f
     if (rc)
         return rc;
     if (!(d->period > 0) || !isfinite(d->period))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: period must be > 0 (got %g)", d->period);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: period must be > 0 (got %g)", d->period);
     if (d->skip_periods < 0)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: skip_periods must be >= 0 (got %d)",
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: skip_periods must be >= 0 (got %d)",
                            d->skip_periods);
     double p = d->period / dt;
     if (!(p < 2e9) || fabs(p - round(p)) > 1e-9 * p || round(p) < 2)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "multisine FRF: period %.9g s is not a whole number (>= 2) of %.9g s samples", d->period, dt);
     *p_len = (int)round(p);
     if (n_freq < 1 || !freqs)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no frequencies given");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no frequencies given");
     for (int k = 0; k < n_freq; k++) {
         double b = freqs[k] * d->period;
         if (!isfinite(b) || b < -0.5 || fabs(b - round(b)) > 1e-6 * fmax(1.0, fabs(b)))
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                                "multisine FRF: %.9g Hz is not a line of the period %.9g s (spacing %.9g Hz)",
                                freqs[k], d->period, 1 / d->period);
         if (round(b) > *p_len / 2)
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                                "multisine FRF: %.9g Hz is above the Nyquist frequency %.9g Hz", freqs[k], 0.5 / dt);
         bins[k] = (int)round(b);
     }
@@ -337,20 +338,20 @@ int occ_frf_multisine(const double *x, const double *y, int n, double dt, const 
                       const double *freqs, int n_freq, occ_frf *out, char *err, size_t errlen)
 {
     if (!out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no output");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no output");
     memset(out, 0, sizeof *out);
     if (!def)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no definition (the period is needed)");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no definition (the period is needed)");
     if (!x || !y || n < 1)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no samples");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no samples");
     int *bins = malloc(sizeof(int) * (size_t)(n_freq > 0 ? n_freq : 1));
     if (!bins)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "multisine FRF: out of memory");
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "multisine FRF: out of memory");
     int p_len = 0;
     int rc = occ_an_multisine_plan(def, dt, freqs, n_freq, &p_len, bins, err, errlen);
     int k_per = rc ? 0 : n / p_len - def->skip_periods;
     if (!rc && k_per < 1)
-        rc = occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        rc = occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                          "multisine FRF: %d samples hold %d whole periods of %d; need skip_periods + 1 = %d",
                          n, n / p_len, p_len, def->skip_periods + 1);
     if (!rc)
@@ -374,7 +375,7 @@ int occ_frf_multisine(const double *x, const double *y, int n, double dt, const 
         free(acc);
         free(bins);
         occ_frf_free(out);
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "multisine FRF: out of memory (period %d)", p_len);
+        return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "multisine FRF: out of memory (period %d)", p_len);
     }
     for (int p = 0; p < k_per; p++) {
         long off = (long)(def->skip_periods + p) * p_len;
@@ -394,7 +395,7 @@ int occ_frf_multisine(const double *x, const double *y, int n, double dt, const 
     for (int k = 0; k < n_freq && !rc; k++) {
         double sxx = acc[4 * k], syy = acc[4 * k + 1], cr = acc[4 * k + 2], ci = acc[4 * k + 3];
         if (!(sxx > 0)) {
-            rc = occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no input at %.9g Hz", freqs[k]);
+            rc = occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "multisine FRF: no input at %.9g Hz", freqs[k]);
             break;
         }
         out->f[k] = freqs[k];

@@ -9,6 +9,7 @@
 #include "analysis/an_common.h"
 
 #include "util/csv_table.h"
+#include "util/errf.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -30,12 +31,12 @@ int occ_grid_count(double t_start, double t_end, double dt)
 static int check_times(const double *t, int n, const char *what, char *err, size_t errlen)
 {
     if (!t)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "%s: no times", what);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "%s: no times", what);
     for (int i = 0; i < n; i++) {
         if (!isfinite(t[i]))
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "%s: time %d is not finite", what, i);
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "%s: time %d is not finite", what, i);
         if (i > 0 && !(t[i] > t[i - 1]))
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                                "%s: sample %d: time %.17g is not after %.17g", what, i, t[i], t[i - 1]);
     }
     return 0;
@@ -44,7 +45,7 @@ static int check_times(const double *t, int n, const char *what, char *err, size
 int occ_uniform_step(const double *t, int n, double rel_tol, double *dt, char *err, size_t errlen)
 {
     if (n < 2)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "uniform step: need 2 samples, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "uniform step: need 2 samples, got %d", n);
     int rc = check_times(t, n, "uniform step", err, errlen);
     if (rc)
         return rc;
@@ -52,7 +53,7 @@ int occ_uniform_step(const double *t, int n, double rel_tol, double *dt, char *e
     for (int i = 1; i < n; i++) {
         double h = t[i] - t[i - 1];
         if (fabs(h - mean) > rel_tol * mean)
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+            return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                                "uniform step: step %d (%.9g s) differs from the mean step %.9g s by more than %g",
                                i, h, mean, rel_tol);
     }
@@ -118,23 +119,23 @@ int occ_resample(const double *t, const double *x, int n, double t0, double dt, 
                  occ_interp method, double *out, char *err, size_t errlen)
 {
     if (n < 2)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "resample: need 2 samples, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "resample: need 2 samples, got %d", n);
     if (m < 1 || !out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "resample: need an output of >= 1 point (got %d)", m);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "resample: need an output of >= 1 point (got %d)", m);
     if (method != OCC_INTERP_LINEAR && method != OCC_INTERP_CUBIC)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "resample: unknown method %d", (int)method);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "resample: unknown method %d", (int)method);
     int rc = check_times(t, n, "resample", err, errlen);
     if (!rc)
         rc = occ_an_check_finite(x, n, 1, "resample", err, errlen);
     if (rc)
         return rc;
     if (!isfinite(t0) || !isfinite(dt) || (m > 1 && !(dt > 0)))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "resample: bad grid t0 = %g, dt = %g", t0, dt);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "resample: bad grid t0 = %g, dt = %g", t0, dt);
     /* the grid must stay inside the samples (a 1e-9 of the span is tolerated and clamped) */
     double slack = 1e-9 * (t[n - 1] - t[0]);
     double g_last = t0 + (m - 1) * dt;
     if (t0 < t[0] - slack || g_last > t[n - 1] + slack)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL,
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL,
                            "resample: grid [%.9g, %.9g] s extends beyond the samples [%.9g, %.9g] s",
                            t0, g_last, t[0], t[n - 1]);
 
@@ -142,7 +143,7 @@ int occ_resample(const double *t, const double *x, int n, double t0, double dt, 
     if (method == OCC_INTERP_CUBIC && n >= 3) {
         s = malloc((size_t)3 * n * sizeof *s);
         if (!s)
-            return occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "resample: out of memory (%d samples)", n);
+            return occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "resample: out of memory (%d samples)", n);
         if (n == 3)
             parabola_slopes(t, x, s);
         else
@@ -172,7 +173,7 @@ int occ_resample(const double *t, const double *x, int n, double t0, double dt, 
 int occ_derivative(const double *x, int n, double dt, double *out, char *err, size_t errlen)
 {
     if (n < 2 || !x || !out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "derivative: need 2 samples, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "derivative: need 2 samples, got %d", n);
     int rc = occ_an_check_dt(dt, "derivative", err, errlen);
     if (!rc)
         rc = occ_an_check_finite(x, n, 1, "derivative", err, errlen);
@@ -193,12 +194,12 @@ int occ_derivative(const double *x, int n, double dt, double *out, char *err, si
 int occ_integrate(const double *x, int n, double dt, double y0, double *out, char *err, size_t errlen)
 {
     if (n < 1 || !x || !out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "integrate: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "integrate: need 1 sample, got %d", n);
     int rc = occ_an_check_dt(dt, "integrate", err, errlen);
     if (!rc)
         rc = occ_an_check_finite(x, n, 1, "integrate", err, errlen);
     if (!rc && !isfinite(y0))
-        rc = occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "integrate: initial value is not finite");
+        rc = occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "integrate: initial value is not finite");
     if (rc)
         return rc;
     double prev = x[0], acc = y0; /* keep x[i-1] before out[i] overwrites it (in place) */
@@ -228,14 +229,14 @@ int occ_find_peak(const double *x, int n, double t0, double dt, occ_peak_kind ki
                   occ_peak *out, char *err, size_t errlen)
 {
     if (n < 1 || !x || !out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "peak: need 1 sample, got %d", n);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "peak: need 1 sample, got %d", n);
     if (kind != OCC_PEAK_ABS && kind != OCC_PEAK_MAX && kind != OCC_PEAK_MIN)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "peak: unknown kind %d", (int)kind);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "peak: unknown kind %d", (int)kind);
     int rc = occ_an_check_dt(dt, "peak", err, errlen);
     if (!rc)
         rc = occ_an_check_finite(x, n, 1, "peak", err, errlen);
     if (!rc && !isfinite(t0))
-        rc = occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "peak: start time is not finite");
+        rc = occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "peak: start time is not finite");
     if (rc)
         return rc;
     /* the extreme in the sense of `kind`, as a maximum of sign * x */
@@ -287,18 +288,18 @@ int occ_series_read_csv(const char *path, const char *time_column, const char *c
                         int n_cols, double time_units, occ_series *out, char *err, size_t errlen)
 {
     if (!out)
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "read csv: no output");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "read csv: no output");
     memset(out, 0, sizeof *out);
     if (!path || n_cols < 0 || (n_cols > 0 && !columns))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "read csv: no file or columns given");
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "read csv: no file or columns given");
     if (!(time_units > 0) || !isfinite(time_units))
-        return occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "%s: time_units must be > 0 (got %g)", path, time_units);
+        return occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "%s: time_units must be > 0 (got %g)", path, time_units);
     occ_csv_table *tab = occ_csv_read(path, err, errlen);
     if (!tab)
         return OCC_ANALYSIS_EIO;
     int tc = time_column ? occ_csv_column(tab, time_column) : 0;
     if (tc < 0) {
-        occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "%s: time column '%s' not found", path, time_column);
+        occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "%s: time column '%s' not found", path, time_column);
         occ_csv_free(tab);
         return OCC_ANALYSIS_EINVAL;
     }
@@ -308,20 +309,20 @@ int occ_series_read_csv(const char *path, const char *time_column, const char *c
     out->t = malloc((size_t)n * sizeof *out->t);
     out->x = calloc(n_cols > 0 ? (size_t)n_cols : 1, sizeof *out->x);
     if (!out->t || !out->x)
-        rc = occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "%s: out of memory", path);
+        rc = occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "%s: out of memory", path);
     for (int i = 0; !rc && i < n; i++)
         out->t[i] = tab->cols[tc][i] * time_units;
     for (int c = 0; !rc && c < n_cols; c++) {
         int k = columns[c] ? occ_csv_column(tab, columns[c]) : -1;
         if (k < 0) {
-            rc = occ_an_fail(err, errlen, OCC_ANALYSIS_EINVAL, "%s: column '%s' not found", path,
+            rc = occ_errf(err, errlen, OCC_ANALYSIS_EINVAL, "%s: column '%s' not found", path,
                              columns[c] ? columns[c] : "(null)");
             break;
         }
         out->x[c] = malloc((size_t)n * sizeof **out->x);
         out->n_cols = c + 1;
         if (!out->x[c]) {
-            rc = occ_an_fail(err, errlen, OCC_ANALYSIS_ENOMEM, "%s: out of memory", path);
+            rc = occ_errf(err, errlen, OCC_ANALYSIS_ENOMEM, "%s: out of memory", path);
             break;
         }
         memcpy(out->x[c], tab->cols[k], (size_t)n * sizeof **out->x);

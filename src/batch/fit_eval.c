@@ -2,7 +2,6 @@
 #include "batch/fit_eval.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +9,7 @@
 #include "occusim/rating.h"
 #include "occusim/run.h"
 #include "report/rp_eval.h"
+#include "util/errf.h"
 
 struct fit_evaluator {
     const fit_spec *spec;
@@ -44,25 +44,15 @@ void fit_evaluator_free(fit_evaluator *e)
     free(e);
 }
 
-static int fail(char *msg, size_t msglen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static int fail(char *msg, size_t msglen, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, msglen, fmt, ap);
-    va_end(ap);
-    return 1;
-}
-
 /* (RMS(model - ref) / RMS(ref))^2 over the reference samples the model overlaps. */
 static int rms_error(const rp_plotdata *p, double *out, char *msg, size_t msglen)
 {
     double *y = malloc(sizeof(double) * (size_t)(p->n_ref > 0 ? p->n_ref : 1));
-    if (!y) return fail(msg, msglen, "out of memory");
+    if (!y) return occ_errf(msg, msglen, 1, "out of memory");
     occ_time_curve ref = {p->x_ref, p->center, p->n_ref}, sim = {p->x_model, p->y_model, p->n_model};
     int first = 0, count = 0;
     char why[512];
-    int st = occ_rating_resample(&ref, &sim, &first, &count, y, why, sizeof why) ? fail(msg, msglen, "%s", why) : 0;
+    int st = occ_rating_resample(&ref, &sim, &first, &count, y, why, sizeof why) ? occ_errf(msg, msglen, 1, "%s", why) : 0;
     double se = 0, sr = 0;
     for (int i = 0; i < count && !st; i++) {
         double r = p->center[first + i];
@@ -70,7 +60,7 @@ static int rms_error(const rp_plotdata *p, double *out, char *msg, size_t msglen
         sr += r * r;
     }
     free(y);
-    if (!st && !(sr > 0)) st = fail(msg, msglen, "the reference is zero: no normalised error");
+    if (!st && !(sr > 0)) st = occ_errf(msg, msglen, 1, "the reference is zero: no normalised error");
     if (!st) *out = se / sr;
     return st;
 }
@@ -81,20 +71,20 @@ static int gain_error(const rp_plotdata *p, double *out, char *msg, size_t msgle
 {
     int nr = p->n_ref, nm = p->n_model, st = 0;
     double *buf = malloc(sizeof(double) * (size_t)(3 * nr + 2 * nm + 1));
-    if (!buf) return fail(msg, msglen, "out of memory");
+    if (!buf) return occ_errf(msg, msglen, 1, "out of memory");
     double *lfr = buf, *lgr = buf + nr, *y = buf + 2 * nr, *lfm = buf + 3 * nr, *lgm = lfm + nm;
     for (int i = 0; i < nr && !st; i++) {
-        if (!(p->x_ref[i] > 0 && p->center[i] > 0)) st = fail(msg, msglen, "reference gain %g at %g Hz: gains must be > 0", p->center[i], p->x_ref[i]);
+        if (!(p->x_ref[i] > 0 && p->center[i] > 0)) st = occ_errf(msg, msglen, 1, "reference gain %g at %g Hz: gains must be > 0", p->center[i], p->x_ref[i]);
         else lfr[i] = log(p->x_ref[i]), lgr[i] = log(p->center[i]);
     }
     for (int i = 0; i < nm && !st; i++) {
-        if (!(p->x_model[i] > 0 && p->y_model[i] > 0)) st = fail(msg, msglen, "model gain %g at %g Hz: gains must be > 0", p->y_model[i], p->x_model[i]);
+        if (!(p->x_model[i] > 0 && p->y_model[i] > 0)) st = occ_errf(msg, msglen, 1, "model gain %g at %g Hz: gains must be > 0", p->y_model[i], p->x_model[i]);
         else lfm[i] = log(p->x_model[i]), lgm[i] = log(p->y_model[i]);
     }
     occ_time_curve ref = {lfr, lgr, nr}, sim = {lfm, lgm, nm};
     int first = 0, count = 0;
     char why[512];
-    if (!st && occ_rating_resample(&ref, &sim, &first, &count, y, why, sizeof why)) st = fail(msg, msglen, "%s", why);
+    if (!st && occ_rating_resample(&ref, &sim, &first, &count, y, why, sizeof why)) st = occ_errf(msg, msglen, 1, "%s", why);
     double s = 0;
     for (int i = 0; i < count && !st; i++) s += (y[i] - lgr[first + i]) * (y[i] - lgr[first + i]);
     if (!st) *out = s / count;
@@ -118,7 +108,7 @@ static int case_term(const fit_case *c, const rp_case_result *r, double *term, c
         int channel = e->kind == RP_ENTRY_CHANNEL, transfer = e->kind == RP_ENTRY_TRANSFER;
         int used = c->term == FIT_TERM_RMS ? channel : c->term == FIT_TERM_TF_GAIN ? transfer : channel || transfer;
         if (!used) continue;
-        if (!e->ok) return fail(msg, msglen, "%s", e->err);
+        if (!e->ok) return occ_errf(msg, msglen, 1, "%s", e->err);
         double v = 0;
         if (c->term == FIT_TERM_RATING)
             v = rating_error(channel ? c->rc.channels[e->index].metric : c->rc.transfers[e->index].metric, e->value);
@@ -145,10 +135,10 @@ static int run_case(fit_evaluator *e, int c, int n_ov, double *term, char *msg, 
     }
     if (!st) st = occ_run_with_model(s, e->models[c], e->dirs[c], NULL, NULL, NULL, why, sizeof why);
     occ_scenario_free(s);
-    if (st) return fail(msg, msglen, "%s", why);
+    if (st) return occ_errf(msg, msglen, 1, "%s", why);
     rp_case_result r;
     memset(&r, 0, sizeof r);
-    st = rp_eval_case(&fc->rc, e->dirs[c], &r, why, sizeof why) ? fail(msg, msglen, "%s", why) : case_term(fc, &r, term, msg, msglen);
+    st = rp_eval_case(&fc->rc, e->dirs[c], &r, why, sizeof why) ? occ_errf(msg, msglen, 1, "%s", why) : case_term(fc, &r, term, msg, msglen);
     rp_case_result_free(&r);
     return st;
 }

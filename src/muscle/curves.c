@@ -9,22 +9,12 @@
  * solve, 50-120 ns, by a table look-up and one polynomial, 13-17 ns: see "fast evaluation"
  * below and docs/muscles.md 1.1. */
 #include "occusim/muscle.h"
+#include "util/errf.h"
 
 #include <float.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || errlen == 0)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 /* ---- Bezier basics ---- */
 
@@ -721,7 +711,7 @@ static int build_from_knots(occ_curve *c, int n_knots, const double (*k)[3], dou
     for (int s = 0; s < n_knots - 1; s++) {
         if (occ_bezier_corner(k[s][0], k[s][1], k[s][2], k[s + 1][0], k[s + 1][1], k[s + 1][2],
                               cs[s], c->px[s], c->py[s]) != OCC_MUSCLE_OK) {
-            set_err(err, errlen, "%s: segment %d is not a C-shaped corner", what, s + 1);
+            occ_errf(err, errlen, 0, "%s: segment %d is not a C-shaped corner", what, s + 1);
             return OCC_MUSCLE_EPARAM;
         }
     }
@@ -751,16 +741,16 @@ int occ_curve_active_force_length(occ_curve *c, const occ_afl_params *p, char *e
     double ylow = p->minimum_value, dydx = p->shallow_ascending_slope;
     double reps = sqrt(DBL_EPSILON);
     if (!(x0 >= 0.0 && x1 > x0 + reps && x2 > x1 + reps && x3 > x2 + reps)) {
-        set_err(err, errlen, "%s: need 0 <= min_norm_active_fiber_length < "
+        occ_errf(err, errlen, 0, "%s: need 0 <= min_norm_active_fiber_length < "
                 "transition_norm_fiber_length < 1 < max_norm_active_fiber_length", W);
         return OCC_MUSCLE_EPARAM;
     }
     if (!(ylow >= 0.0 && ylow < 1.0)) {
-        set_err(err, errlen, "%s: minimum_value must be in [0, 1)", W);
+        occ_errf(err, errlen, 0, "%s: minimum_value must be in [0, 1)", W);
         return OCC_MUSCLE_EPARAM;
     }
     if (!(dydx >= 0.0 && dydx < (1.0 - ylow) / (x2 - x1))) {
-        set_err(err, errlen, "%s: shallow_ascending_slope must be in [0, %g)", W,
+        occ_errf(err, errlen, 0, "%s: shallow_ascending_slope must be in [0, %g)", W,
                 (1.0 - ylow) / (x2 - x1));
         return OCC_MUSCLE_EPARAM;
     }
@@ -806,7 +796,7 @@ static int fv_check(const occ_fv_params *p, char *err, size_t errlen)
     else if (!in01(p->concentric_curviness) || !in01(p->eccentric_curviness))
         why = "curviness must be in [0, 1]";
     if (why) {
-        set_err(err, errlen, "%s: %s", W, why);
+        occ_errf(err, errlen, 0, "%s: %s", W, why);
         return OCC_MUSCLE_EPARAM;
     }
     return OCC_MUSCLE_OK;
@@ -846,7 +836,7 @@ int occ_fpe_params_resolve(occ_fpe_params *p, char *err, size_t errlen)
     if (n_nan == 0)
         return OCC_MUSCLE_OK;
     if (n_nan != 3) {
-        set_err(err, errlen, "fibre force-length: stiffness_at_low_force, "
+        occ_errf(err, errlen, 0, "fibre force-length: stiffness_at_low_force, "
                 "stiffness_at_one_norm_force and curviness must all be given or all default");
         return OCC_MUSCLE_EPARAM;
     }
@@ -870,7 +860,7 @@ int occ_curve_fiber_force_length(occ_curve *c, const occ_fpe_params *p, char *er
         why = "stiffness_at_low_force must be in (0, 1 / (strain span))";
     else if (!in01(p->curviness)) why = "curviness must be in [0, 1]";
     if (why) {
-        set_err(err, errlen, "%s: %s", W, why);
+        occ_errf(err, errlen, 0, "%s: %s", W, why);
         return OCC_MUSCLE_EPARAM;
     }
     double xz = 1.0 + e0, xi = 1.0 + e1;
@@ -895,7 +885,7 @@ int occ_tfl_params_resolve(occ_tfl_params *p, char *err, size_t errlen)
     if (n_nan == 0)
         return OCC_MUSCLE_OK;
     if (n_nan != 3) {
-        set_err(err, errlen, "tendon force-length: stiffness_at_one_norm_force, "
+        occ_errf(err, errlen, 0, "tendon force-length: stiffness_at_one_norm_force, "
                 "norm_force_at_toe_end and curviness must all be given or all default");
         return OCC_MUSCLE_EPARAM;
     }
@@ -917,7 +907,7 @@ int occ_curve_tendon_force_length(occ_curve *c, const occ_tfl_params *p, char *e
     else if (!(kiso > 1.0 / e0)) why = "stiffness_at_one_norm_force must exceed 1 / strain";
     else if (!in01(p->curviness)) why = "curviness must be in [0, 1]";
     if (why) {
-        set_err(err, errlen, "%s: %s", W, why);
+        occ_errf(err, errlen, 0, "%s: %s", W, why);
         return OCC_MUSCLE_EPARAM;
     }
     double xiso = 1.0 + e0;

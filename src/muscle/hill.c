@@ -5,11 +5,11 @@
  * MuscleFixedWidthPennationModel (opensim-core). Where this file differs (the integrator, the
  * root finders, the static-only equilibrium), docs/muscles.md says so. */
 #include "occusim/muscle.h"
+#include "util/errf.h"
 
 #include <errno.h>
 #include <float.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,16 +19,6 @@
 #define MIN_DAMPING 0.001
 
 static const double HALF_PI = 1.57079632679489661923;
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || errlen == 0)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 static double clampd(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
@@ -141,7 +131,7 @@ int occ_muscle_init_like(occ_muscle *m, const occ_muscle_params *p, const occ_mu
 {
     const char *why = scalar_rule(p);
     if (why) {
-        set_err(err, errlen, "muscle '%s': %s", p->name, why);
+        occ_errf(err, errlen, 0, "muscle '%s': %s", p->name, why);
         return OCC_MUSCLE_EPARAM;
     }
     memset(m, 0, sizeof *m);
@@ -149,14 +139,14 @@ int occ_muscle_init_like(occ_muscle *m, const occ_muscle_params *p, const occ_mu
     m->p.name[OCC_MUSCLE_NAME_MAX - 1] = '\0';
     opensim_adjust(&m->p);
     if (!m->p.ignore_tendon_compliance && m->p.fiber_damping < MIN_DAMPING) {
-        set_err(err, errlen, "muscle '%s': the compliant tendon needs fiber_damping >= %g "
+        occ_errf(err, errlen, 0, "muscle '%s': the compliant tendon needs fiber_damping >= %g "
                 "(the undamped model is not implemented)", p->name, MIN_DAMPING);
         return OCC_MUSCLE_ECONFIG;
     }
     char cerr[200] = "";
     int rc = build_curves(m, like, cerr, sizeof cerr);
     if (rc) {
-        set_err(err, errlen, "muscle '%s': %s", p->name, cerr);
+        occ_errf(err, errlen, 0, "muscle '%s': %s", p->name, cerr);
         return rc;
     }
     pennation_setup(m);
@@ -825,7 +815,7 @@ static int read_header(csv_ctx *cx, char *line, int lineno, char *err, size_t er
     char *cells[MAX_CSV_COLS];
     int n = split_cells(line, cells, MAX_CSV_COLS);
     if (n < 0) {
-        set_err(err, errlen, "%s:%d: more than %d columns", cx->path, lineno, MAX_CSV_COLS);
+        occ_errf(err, errlen, 0, "%s:%d: more than %d columns", cx->path, lineno, MAX_CSV_COLS);
         return OCC_MUSCLE_EIO;
     }
     cx->n_cols = n;
@@ -842,7 +832,7 @@ static int read_header(csv_ctx *cx, char *line, int lineno, char *err, size_t er
     for (int k = 0; !missing && k < N_COLS; k++)
         if (cx->idx[k] < 0) missing = COLS[k].name;
     if (missing) {
-        set_err(err, errlen, "%s:%d: column '%s' not found", cx->path, lineno, missing);
+        occ_errf(err, errlen, 0, "%s:%d: column '%s' not found", cx->path, lineno, missing);
         return OCC_MUSCLE_EIO;
     }
     return OCC_MUSCLE_OK;
@@ -854,25 +844,25 @@ static int read_row(const csv_ctx *cx, char *line, int lineno, occ_muscle_params
     char *cells[MAX_CSV_COLS], why[160];
     int n = split_cells(line, cells, MAX_CSV_COLS);
     if (n != cx->n_cols) {
-        set_err(err, errlen, "%s:%d: expected %d cells, found %d", cx->path, lineno, cx->n_cols, n);
+        occ_errf(err, errlen, 0, "%s:%d: expected %d cells, found %d", cx->path, lineno, cx->n_cols, n);
         return OCC_MUSCLE_EIO;
     }
     *p = occ_muscle_params_default();
     const char *name = cells[cx->name_col];
     if (!*name || strlen(name) >= OCC_MUSCLE_NAME_MAX) {
-        set_err(err, errlen, "%s:%d: column 'muscle': name empty or longer than %d characters",
+        occ_errf(err, errlen, 0, "%s:%d: column 'muscle': name empty or longer than %d characters",
                 cx->path, lineno, OCC_MUSCLE_NAME_MAX - 1);
         return OCC_MUSCLE_EIO;
     }
     strcpy(p->name, name);
     if (strcmp(cells[cx->class_col], "Millard2012EquilibriumMuscle") != 0) {
-        set_err(err, errlen, "%s:%d: column 'muscle_class': '%s' is not Millard2012EquilibriumMuscle",
+        occ_errf(err, errlen, 0, "%s:%d: column 'muscle_class': '%s' is not Millard2012EquilibriumMuscle",
                 cx->path, lineno, cells[cx->class_col]);
         return OCC_MUSCLE_EIO;
     }
     for (int k = 0; k < N_COLS; k++) {
         if (read_cell(&COLS[k], cells[cx->idx[k]], p, why, sizeof why)) {
-            set_err(err, errlen, "%s:%d: column '%s': %s", cx->path, lineno, COLS[k].name, why);
+            occ_errf(err, errlen, 0, "%s:%d: column '%s': %s", cx->path, lineno, COLS[k].name, why);
             return OCC_MUSCLE_EIO;
         }
     }
@@ -908,12 +898,12 @@ static int check_row(const char *path, int lineno, const occ_muscle_params *out,
     occ_muscle tmp;
     char why[256];
     if (occ_muscle_init(&tmp, &out[i], why, sizeof why)) {
-        set_err(err, errlen, "%s:%d: %s", path, lineno, why);
+        occ_errf(err, errlen, 0, "%s:%d: %s", path, lineno, why);
         return OCC_MUSCLE_EPARAM;
     }
     for (int j = 0; j < i; j++)
         if (strcmp(out[j].name, out[i].name) == 0) {
-            set_err(err, errlen, "%s:%d: column 'muscle': '%s' repeats line %d", path, lineno,
+            occ_errf(err, errlen, 0, "%s:%d: column 'muscle': '%s' repeats line %d", path, lineno,
                     out[i].name, lines[j]);
             return OCC_MUSCLE_EIO;
         }
@@ -926,7 +916,7 @@ int occ_muscle_params_read_csv(const char *path, occ_muscle_params *out, int max
     size_t len = 0;
     char *buf = slurp(path, &len);
     if (!buf) {
-        set_err(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+        occ_errf(err, errlen, 0, "%s: cannot read: %s", path, strerror(errno));
         return OCC_MUSCLE_EIO;
     }
     int *lines = malloc(sizeof(int) * (size_t)(max_muscles > 0 ? max_muscles : 1));
@@ -935,7 +925,7 @@ int occ_muscle_params_read_csv(const char *path, occ_muscle_params *out, int max
     cx.path = path;
     int n = 0, lineno = 0, have_header = 0, rc = lines ? OCC_MUSCLE_OK : OCC_MUSCLE_EIO;
     if (!lines)
-        set_err(err, errlen, "%s: out of memory", path);
+        occ_errf(err, errlen, 0, "%s: out of memory", path);
     char *p = buf + (len >= 3 && memcmp(buf, "\xEF\xBB\xBF", 3) == 0 ? 3 : 0);
     while (!rc && p && *p) {
         char *nl = strchr(p, '\n');
@@ -949,7 +939,7 @@ int occ_muscle_params_read_csv(const char *path, occ_muscle_params *out, int max
             rc = read_header(&cx, line, lineno, err, errlen);
             have_header = 1;
         } else if (n == max_muscles) {
-            set_err(err, errlen, "%s:%d: more than %d muscles", path, lineno, max_muscles);
+            occ_errf(err, errlen, 0, "%s:%d: more than %d muscles", path, lineno, max_muscles);
             rc = OCC_MUSCLE_EIO;
         } else if (!(rc = read_row(&cx, line, lineno, &out[n], err, errlen))) {
             lines[n] = lineno;
@@ -958,7 +948,7 @@ int occ_muscle_params_read_csv(const char *path, occ_muscle_params *out, int max
         }
     }
     if (!rc && !have_header) {
-        set_err(err, errlen, "%s: empty file", path);
+        occ_errf(err, errlen, 0, "%s: empty file", path);
         rc = OCC_MUSCLE_EIO;
     }
     free(lines);

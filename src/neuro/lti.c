@@ -23,27 +23,16 @@
  *  - frequency responses: complex LU solve of (s I - A) x = B.
  */
 #include "occusim/neuro.h"
+#include "util/errf.h"
 
 #include <complex.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #define NEURO_PI 3.14159265358979323846
 
 enum { MAXN = OCC_SS_MAX_STATES, MAXA = OCC_SS_MAX_STATES + 2 /* augmented FOH matrix */ };
-
-static int fail(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (err && errlen) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
 
 /* ---- small dense real linear algebra (row-major, packed n x n) ---- */
 
@@ -260,15 +249,15 @@ int occ_ss_from_tf(const occ_tf *tf, occ_ss *out, char *err, size_t errlen)
 {
     int nd = tf->num_degree, n = tf->den_degree;
     if (n < 0 || n > OCC_TF_MAX_DEGREE)
-        return fail(err, errlen, "transfer function: denominator degree %d outside 0..%d", n,
+        return occ_errf(err, errlen, -1, "transfer function: denominator degree %d outside 0..%d", n,
                     OCC_TF_MAX_DEGREE);
     if (nd < 0 || nd > n)
-        return fail(err, errlen, "transfer function: numerator degree %d outside 0..%d (must be proper)",
+        return occ_errf(err, errlen, -1, "transfer function: numerator degree %d outside 0..%d (must be proper)",
                     nd, n);
     if (!all_finite(tf->num, nd + 1) || !all_finite(tf->den, n + 1))
-        return fail(err, errlen, "transfer function: coefficient not finite");
+        return occ_errf(err, errlen, -1, "transfer function: coefficient not finite");
     if (tf->den[n] == 0.0)
-        return fail(err, errlen, "transfer function: leading denominator coefficient is 0");
+        return occ_errf(err, errlen, -1, "transfer function: leading denominator coefficient is 0");
     memset(out, 0, sizeof(*out));
     out->n = n;
     double a[OCC_TF_MAX_DEGREE + 1], b[OCC_TF_MAX_DEGREE + 1];
@@ -277,7 +266,7 @@ int occ_ss_from_tf(const occ_tf *tf, occ_ss *out, char *err, size_t errlen)
         b[i] = i <= nd ? tf->num[i] / tf->den[n] : 0.0;
     }
     if (!all_finite(a, n + 1) || !all_finite(b, n + 1))
-        return fail(err, errlen, "transfer function: coefficients overflow when normalised by den[%d]", n);
+        return occ_errf(err, errlen, -1, "transfer function: coefficients overflow when normalised by den[%d]", n);
     out->D = b[n];
     /* x_i' = x_i+1, x_n' = -sum a_j x_j + u, y = sum (b_j - a_j D) x_j + D u */
     for (int i = 0; i + 1 < n; i++) out->A[i * n + i + 1] = 1.0;
@@ -309,7 +298,7 @@ int occ_ss_series(const occ_ss *first, const occ_ss *second, occ_ss *out, char *
 {
     int n1 = first->n, n2 = second->n, n = n1 + n2;
     if (n > OCC_SS_MAX_STATES)
-        return fail(err, errlen, "series: %d states exceed the maximum %d", n, OCC_SS_MAX_STATES);
+        return occ_errf(err, errlen, -1, "series: %d states exceed the maximum %d", n, OCC_SS_MAX_STATES);
     occ_ss r;
     memset(&r, 0, sizeof(r));
     r.n = n;
@@ -335,7 +324,7 @@ int occ_ss_parallel(const occ_ss *a, const occ_ss *b, occ_ss *out, char *err, si
 {
     int n1 = a->n, n2 = b->n, n = n1 + n2;
     if (n > OCC_SS_MAX_STATES)
-        return fail(err, errlen, "parallel: %d states exceed the maximum %d", n, OCC_SS_MAX_STATES);
+        return occ_errf(err, errlen, -1, "parallel: %d states exceed the maximum %d", n, OCC_SS_MAX_STATES);
     occ_ss r;
     memset(&r, 0, sizeof(r));
     r.n = n;
@@ -446,10 +435,10 @@ int occ_lti_init(occ_lti *out, const occ_ss *sys, const occ_lti_def *def, char *
 {
     double h = def->step;
     int n = sys->n;
-    if (!(h > 0.0) || !isfinite(h)) return fail(err, errlen, "lti: step %g must be > 0", h);
-    if (n < 0 || n > OCC_SS_MAX_STATES) return fail(err, errlen, "lti: %d states outside 0..%d", n, MAXN);
+    if (!(h > 0.0) || !isfinite(h)) return occ_errf(err, errlen, -1, "lti: step %g must be > 0", h);
+    if (n < 0 || n > OCC_SS_MAX_STATES) return occ_errf(err, errlen, -1, "lti: %d states outside 0..%d", n, MAXN);
     if (!all_finite(sys->A, n * n) || !all_finite(sys->B, n) || !all_finite(sys->C, n) || !isfinite(sys->D))
-        return fail(err, errlen, "lti: realisation not finite");
+        return occ_errf(err, errlen, -1, "lti: realisation not finite");
     memset(out, 0, sizeof(*out));
     out->n = n;
     out->method = def->method;
@@ -461,22 +450,22 @@ int occ_lti_init(occ_lti *out, const occ_ss *sys, const occ_lti_def *def, char *
         double f0 = def->prewarp_hz, a = 2.0 / h;
         if (f0 != 0.0) {
             if (!(f0 > 0.0 && f0 < 0.5 / h))
-                return fail(err, errlen, "lti: pre-warp frequency %g Hz outside (0, %g)", f0, 0.5 / h);
+                return occ_errf(err, errlen, -1, "lti: pre-warp frequency %g Hz outside (0, %g)", f0, 0.5 / h);
             double w0 = 2.0 * NEURO_PI * f0;
             a = w0 / tan(w0 * h / 2.0);
         }
         rc = disc_tustin(out, sys, a);
-        if (rc) return fail(err, errlen, "lti: Tustin: I - A/a singular (a pole at s = %g)", a);
+        if (rc) return occ_errf(err, errlen, -1, "lti: Tustin: I - A/a singular (a pole at s = %g)", a);
     } else {
-        return fail(err, errlen, "lti: unknown method %d", (int)def->method);
+        return occ_errf(err, errlen, -1, "lti: unknown method %d", (int)def->method);
     }
-    if (rc) return fail(err, errlen, "lti: matrix exponential failed");
+    if (rc) return occ_errf(err, errlen, -1, "lti: matrix exponential failed");
     memcpy(out->Cd, sys->C, sizeof(double) * (size_t)n);
     out->Dd = sys->D;
     for (int i = 0; i < n; i++) out->Dd += sys->C[i] * out->G[i];
     equilibrium(out, sys);
     if (!all_finite(out->Ad, n * n) || !all_finite(out->Bd, n) || !isfinite(out->Dd))
-        return fail(err, errlen, "lti: discretisation not finite");
+        return occ_errf(err, errlen, -1, "lti: discretisation not finite");
     return 0;
 }
 
@@ -488,7 +477,7 @@ void occ_lti_zero(const occ_lti *lti, occ_lti_state *s)
 int occ_lti_settle(const occ_lti *lti, occ_lti_state *s, double u0, char *err, size_t errlen)
 {
     memset(s, 0, sizeof(*s));
-    if (!lti->has_equilibrium) return fail(err, errlen, "lti: no equilibrium (the block integrates)");
+    if (!lti->has_equilibrium) return occ_errf(err, errlen, -1, "lti: no equilibrium (the block integrates)");
     /* xi = x - G u at the continuous equilibrium */
     for (int i = 0; i < lti->n; i++) s->x[i] = (lti->x_eq[i] - lti->G[i]) * u0;
     return 0;

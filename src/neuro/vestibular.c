@@ -13,24 +13,13 @@
  *    component along up is smallest, made orthogonal to up.
  */
 #include "occusim/neuro.h"
+#include "util/errf.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #define NEURO_PI 3.14159265358979323846
-
-static int fail(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (err && errlen) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return -1;
-}
 
 static int positive(double v)
 {
@@ -59,7 +48,7 @@ occ_canal_def occ_canal_def_default(occ_afferent set)
 static int canal_check(const occ_canal_def *d, char *err, size_t errlen)
 {
     if (!positive(d->k) || !positive(d->T1) || !positive(d->T2) || !positive(d->Tc))
-        return fail(err, errlen, "canal: k, T1, T2 and Tc must be > 0 (got %g, %g, %g, %g)", d->k, d->T1,
+        return occ_errf(err, errlen, -1, "canal: k, T1, T2 and Tc must be > 0 (got %g, %g, %g, %g)", d->k, d->T1,
                     d->T2, d->Tc);
     return 0;
 }
@@ -141,13 +130,13 @@ static occ_ss section(double z, double p)
 int occ_fractional_ss(double kv, double taub, double f_low, double f_high, int N, occ_ss *out,
                       char *err, size_t errlen)
 {
-    if (!(kv >= 0.0 && kv < 1.0)) return fail(err, errlen, "fractional: exponent %g outside [0, 1)", kv);
-    if (!positive(taub)) return fail(err, errlen, "fractional: taub %g must be > 0", taub);
+    if (!(kv >= 0.0 && kv < 1.0)) return occ_errf(err, errlen, -1, "fractional: exponent %g outside [0, 1)", kv);
+    if (!positive(taub)) return occ_errf(err, errlen, -1, "fractional: taub %g must be > 0", taub);
     if (!positive(f_low) || !positive(f_high) || !(f_low < f_high))
-        return fail(err, errlen, "fractional: band %g-%g Hz must have 0 < low < high", f_low, f_high);
+        return occ_errf(err, errlen, -1, "fractional: band %g-%g Hz must have 0 < low < high", f_low, f_high);
     int pairs = 2 * N + 1;
     if (N < 1 || pairs > OCC_SS_MAX_STATES)
-        return fail(err, errlen, "fractional: order %d outside 1..%d", N, (OCC_SS_MAX_STATES - 1) / 2);
+        return occ_errf(err, errlen, -1, "fractional: order %d outside 1..%d", N, (OCC_SS_MAX_STATES - 1) / 2);
     double wb = 2.0 * NEURO_PI * f_low, wh = 2.0 * NEURO_PI * f_high, span = wh / wb;
     occ_ss sys = occ_ss_gain(1.0);
     for (int k = -N; k <= N; k++) {
@@ -165,8 +154,8 @@ int occ_fractional_ss(double kv, double taub, double f_low, double f_high, int N
 static int otolith_check(const occ_otolith_def *d, char *err, size_t errlen)
 {
     if (!isfinite(d->K) || !(d->kA >= 0.0) || !isfinite(d->kA) || !positive(d->tauA) || !positive(d->tauM))
-        return fail(err, errlen, "otolith: K finite, kA >= 0, tauA > 0 and tauM > 0 required");
-    if (!isfinite(d->kb)) return fail(err, errlen, "otolith: kb not finite");
+        return occ_errf(err, errlen, -1, "otolith: K finite, kA >= 0, tauA > 0 and tauM > 0 required");
+    if (!isfinite(d->kb)) return occ_errf(err, errlen, -1, "otolith: kb not finite");
     return 0;
 }
 
@@ -272,7 +261,7 @@ static int build_tf(const occ_tf *tf, const occ_lti_def *disc, occ_lti *out, con
 {
     occ_ss ss;
     if (occ_ss_from_tf(tf, &ss, err, errlen) || occ_lti_init(out, &ss, disc, err, errlen)) return -1;
-    if (!out->has_equilibrium) return fail(err, errlen, "%s: no equilibrium", what);
+    if (!out->has_equilibrium) return occ_errf(err, errlen, -1, "%s: no equilibrium", what);
     return 0;
 }
 
@@ -282,9 +271,9 @@ int occ_vestibular_init(occ_vestibular *v, const occ_vestibular_def *def, char *
     occ_ss oto;
     memset(v, 0, sizeof(*v));
     if (!(norm3(def->up) > 0.0) || !isfinite(norm3(def->up)))
-        return fail(err, errlen, "vestibular: up axis must be a non-zero vector");
+        return occ_errf(err, errlen, -1, "vestibular: up axis must be a non-zero vector");
     if (!(def->min_gia >= 0.0) || !isfinite(def->min_gia))
-        return fail(err, errlen, "vestibular: min_gia %g must be >= 0", def->min_gia);
+        return occ_errf(err, errlen, -1, "vestibular: min_gia %g must be >= 0", def->min_gia);
     if (occ_canal_tf(&def->canal, &tf, err, errlen) || build_tf(&tf, &def->disc, &v->canal, "canal", err, errlen))
         return -1;
     if (occ_canal_angle_tf(&def->canal, &tf, err, errlen) ||
@@ -292,7 +281,7 @@ int occ_vestibular_init(occ_vestibular *v, const occ_vestibular_def *def, char *
         return -1;
     if (occ_otolith_ss(&def->otolith, &oto, err, errlen) || occ_lti_init(&v->otolith, &oto, &def->disc, err, errlen))
         return -1;
-    if (!v->otolith.has_equilibrium) return fail(err, errlen, "otolith: no equilibrium");
+    if (!v->otolith.has_equilibrium) return occ_errf(err, errlen, -1, "otolith: no equilibrium");
     memcpy(v->up, def->up, sizeof(v->up));
     v->min_gia = def->min_gia;
     return 0;

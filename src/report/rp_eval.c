@@ -3,7 +3,6 @@
 #include "report/rp_eval.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -14,21 +13,12 @@
 #include "report/rp_tf.h"
 #include "report/rp_util.h"
 #include "util/csv_table.h"
+#include "util/errf.h"
 
 /* Reference grids must be uniform within this fraction of their mean step to be rated. */
 #define GRID_TOL 0.01
 /* Exponent of the corridor score (as the ISO/TS 18571 corridor). */
 #define CORRIDOR_EXPONENT 2.0
-
-static int fail(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static int fail(char *err, size_t errlen, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-    return 2;
-}
 
 static double *dup_array(const double *x, int n)
 {
@@ -66,7 +56,7 @@ static void ref_free(ref_data *d)
 static int column_of(const ref_data *d, const rp_ref *r, const char *name, char *err, size_t errlen)
 {
     int c = occ_csv_column(d->t, name);
-    if (c < 0) return -fail(err, errlen, "%s:%d: no column '%s'", r->file, d->t->header_line, name);
+    if (c < 0) return -occ_errf(err, errlen, 2, "%s:%d: no column '%s'", r->file, d->t->header_line, name);
     return c;
 }
 
@@ -83,16 +73,16 @@ static int ref_grid(ref_data *d, const rp_ref *r, int is_freq, char *err, size_t
     else if (r->time_units > 0) f = r->time_units;
     else if (strcmp(u, "ms") == 0 || (!u[0] && len > 3 && strcmp(t->names[c] + len - 3, "_ms") == 0)) f = 1e-3;
     else if (u[0] && strcmp(u, "s") != 0)
-        return fail(err, errlen, "%s:%d: time column '%s' in '%s' (expected s or ms)", r->file, t->header_line, t->names[c], u);
+        return occ_errf(err, errlen, 2, "%s:%d: time column '%s' in '%s' (expected s or ms)", r->file, t->header_line, t->names[c], u);
     d->n = t->n_rows;
-    if (!(d->x = malloc((size_t)d->n * sizeof *d->x))) return fail(err, errlen, "out of memory");
+    if (!(d->x = malloc((size_t)d->n * sizeof *d->x))) return occ_errf(err, errlen, 2, "out of memory");
     for (int i = 0; i < d->n; i++) {
         d->x[i] = f * t->cols[c][i];
         if (i > 0 && !(d->x[i] > d->x[i - 1]))
-            return fail(err, errlen, "%s:%d: %s %.9g is not after the previous one", r->file, t->row_line[i],
+            return occ_errf(err, errlen, 2, "%s:%d: %s %.9g is not after the previous one", r->file, t->row_line[i],
                         is_freq ? "frequency" : "time", t->cols[c][i]);
     }
-    if (d->n < 2) return fail(err, errlen, "%s:%d: at least 2 rows are needed", r->file, t->row_line[0]);
+    if (d->n < 2) return occ_errf(err, errlen, 2, "%s:%d: at least 2 rows are needed", r->file, t->row_line[0]);
     double mean = (d->x[d->n - 1] - d->x[0]) / (d->n - 1);
     d->dt = mean;
     for (int i = 1; i < d->n; i++)
@@ -150,11 +140,10 @@ static int ref_unit(ref_data *d, const rp_ref *r, int col, const rp_unit *mu, do
     rp_unit ru;
     if (!u[0]) ru = *mu;
     else if (rp_unit_find(u, &ru) != 0)
-        return fail(err, errlen, "%s:%d: unknown unit '%s' of column '%s'", r->file, d->t->header_line, u,
+        return occ_errf(err, errlen, 2, "%s:%d: unknown unit '%s' of column '%s'", r->file, d->t->header_line, u,
                     d->t->names[col]);
     if (strcmp(ru.base, mu->base) != 0 || ru.order - r->integrate != mu->order)
-        return fail(err, errlen,
-                    "%s:%d: the reference in '%s'%s cannot be compared with the model channel in '%s'", r->file,
+        return occ_errf(err, errlen, 2, "%s:%d: the reference in '%s'%s cannot be compared with the model channel in '%s'", r->file,
                     d->t->header_line, ru.name, r->integrate == 2 ? " integrated twice" : r->integrate ? " integrated" : "",
                     mu->name);
     *si_factor = ru.factor;
@@ -165,12 +154,12 @@ static int ref_unit(ref_data *d, const rp_ref *r, int col, const rp_unit *mu, do
 static int ref_subjects(ref_data *d, const rp_ref *r, int grid_col, double si, char *err, size_t errlen)
 {
     int k = r->all_subjects ? d->t->n_cols - 1 : r->n_subjects;
-    if (k < 2) return fail(err, errlen, "%s:%d: at least 2 subject columns are needed", r->file, d->t->header_line);
-    if (!(d->subj = calloc((size_t)k, sizeof *d->subj))) return fail(err, errlen, "out of memory");
+    if (k < 2) return occ_errf(err, errlen, 2, "%s:%d: at least 2 subject columns are needed", r->file, d->t->header_line);
+    if (!(d->subj = calloc((size_t)k, sizeof *d->subj))) return occ_errf(err, errlen, 2, "out of memory");
     for (int j = 0, c = 0; j < k; j++) {
         if (r->all_subjects) c += (c + 1 == grid_col) ? 2 : 1;
         else if ((c = column_of(d, r, r->subjects[j], err, errlen)) < 0) return 2;
-        if (!(d->subj[j] = ref_values(d, r, c, si))) return fail(err, errlen, "out of memory");
+        if (!(d->subj[j] = ref_values(d, r, c, si))) return occ_errf(err, errlen, 2, "out of memory");
         d->k = j + 1;
     }
     return 0;
@@ -183,7 +172,7 @@ static int ref_subject_stats(ref_data *d, char *err, size_t errlen)
     d->center = malloc((size_t)d->n * sizeof(double));
     d->sd_lo = malloc((size_t)d->n * sizeof(double));
     d->sd_hi = malloc((size_t)d->n * sizeof(double));
-    if (!d->center || !d->sd_lo || !d->sd_hi) return fail(err, errlen, "out of memory");
+    if (!d->center || !d->sd_lo || !d->sd_hi) return occ_errf(err, errlen, 2, "out of memory");
     for (int i = 0; i < d->n; i++) {
         double m = 0, s = 0;
         for (int j = 0; j < d->k; j++) m += d->subj[j][i];
@@ -203,15 +192,15 @@ static int ref_load(const rp_ref *r, int is_freq, const rp_unit *mu, ref_data *d
     int grid_col = r->time_column[0] ? occ_csv_column(d->t, r->time_column) : 0;
     int first = r->kind == RP_REF_SUBJECTS ? (r->all_subjects ? (grid_col == 1 ? 2 : 1) : column_of(d, r, r->subjects[0], err, errlen))
                                            : column_of(d, r, r->column, err, errlen);
-    if (first < 0 || first >= d->t->n_cols) return first < 0 ? 2 : fail(err, errlen, "%s: no subject columns", r->file);
+    if (first < 0 || first >= d->t->n_cols) return first < 0 ? 2 : occ_errf(err, errlen, 2, "%s: no subject columns", r->file);
     double si;
     if (ref_unit(d, r, first, mu, &si, err, errlen)) return 2;
     if (r->kind == RP_REF_SUBJECTS) return ref_subjects(d, r, grid_col, si, err, errlen) || ref_subject_stats(d, err, errlen);
-    if (!(d->center = ref_values(d, r, first, si))) return fail(err, errlen, "out of memory");
+    if (!(d->center = ref_values(d, r, first, si))) return occ_errf(err, errlen, 2, "out of memory");
     if (r->kind == RP_REF_COLUMN) return 0;
     d->sd_lo = malloc((size_t)d->n * sizeof(double));
     d->sd_hi = malloc((size_t)d->n * sizeof(double));
-    if (!d->sd_lo || !d->sd_hi) return fail(err, errlen, "out of memory");
+    if (!d->sd_lo || !d->sd_hi) return occ_errf(err, errlen, 2, "out of memory");
     /* mean with SD, or with mean - SD and mean + SD columns */
     int a = column_of(d, r, r->sd[0] ? r->sd : r->lo, err, errlen);
     int b = r->sd[0] ? a : column_of(d, r, r->hi, err, errlen);
@@ -221,7 +210,7 @@ static int ref_load(const rp_ref *r, int is_freq, const rp_unit *mu, ref_data *d
         d->sd_lo[i] = r->sd[0] ? lo : m - lo;
         d->sd_hi[i] = r->sd[0] ? hi : hi - m;
         if (d->sd_lo[i] < -1e-9 * fabs(m) || d->sd_hi[i] < -1e-9 * fabs(m))
-            return fail(err, errlen, "%s:%d: the SD band does not contain the mean", r->file, d->t->row_line[i]);
+            return occ_errf(err, errlen, 2, "%s:%d: the SD band does not contain the mean", r->file, d->t->row_line[i]);
         d->sd_lo[i] = fmax(d->sd_lo[i], 0);
         d->sd_hi[i] = fmax(d->sd_hi[i], 0);
     }
@@ -232,18 +221,18 @@ static int ref_load(const rp_ref *r, int is_freq, const rp_unit *mu, ref_data *d
  * centre and the band edges as curves (then the distances again). */
 static int ref_filter(ref_data *d, double cfc, const char *file, char *err, size_t errlen)
 {
-    if (!(d->dt > 0)) return fail(err, errlen, "%s: the reference grid is not uniform: it cannot be CFC filtered", file);
+    if (!(d->dt > 0)) return occ_errf(err, errlen, 2, "%s: the reference grid is not uniform: it cannot be CFC filtered", file);
     char msg[512] = "";
     int n = d->n, bad = 0;
     if (d->k) {
         for (int j = 0; j < d->k && !bad; j++) bad = occ_cfc_filter(d->subj[j], n, d->dt, cfc, d->subj[j], msg, sizeof msg);
-        if (bad) return fail(err, errlen, "%s: CFC %g: %s", file, cfc, msg);
+        if (bad) return occ_errf(err, errlen, 2, "%s: CFC %g: %s", file, cfc, msg);
         return ref_subject_stats(d, err, errlen);
     }
     double *lo = malloc((size_t)n * sizeof *lo), *hi = malloc((size_t)n * sizeof *hi);
     if (!lo || !hi) {
         free(lo), free(hi);
-        return fail(err, errlen, "out of memory");
+        return occ_errf(err, errlen, 2, "out of memory");
     }
     for (int i = 0; i < n && d->sd_lo; i++) lo[i] = d->center[i] - d->sd_lo[i], hi[i] = d->center[i] + d->sd_hi[i];
     bad = occ_cfc_filter(d->center, n, d->dt, cfc, d->center, msg, sizeof msg);
@@ -254,7 +243,7 @@ static int ref_filter(ref_data *d, double cfc, const char *file, char *err, size
         d->sd_hi[i] = fmax(hi[i] - d->center[i], 0);
     }
     free(lo), free(hi);
-    return bad ? fail(err, errlen, "%s: CFC %g: %s", file, cfc, msg) : 0;
+    return bad ? occ_errf(err, errlen, 2, "%s: CFC %g: %s", file, cfc, msg) : 0;
 }
 
 /* ================================================================== model channels */
@@ -269,23 +258,23 @@ static double *model_values(const rp_run *run, const rp_map *m, const char *disp
     if (m->minus[0] && (col2 = rp_run_column(run, m->minus, err, errlen)) < 0) return NULL;
     const char *u = rp_run_unit(run, col);
     if (rp_unit_find(u, mu) != 0) {
-        fail(err, errlen, "%s: channel '%s' has an unknown unit '%s'", run->path, m->channel, u);
+        occ_errf(err, errlen, 2, "%s: channel '%s' has an unknown unit '%s'", run->path, m->channel, u);
         return NULL;
     }
     if (col2 && strcmp(rp_run_unit(run, col2), u) != 0) {
-        fail(err, errlen, "%s: channel '%s' (%s) cannot be subtracted from '%s' (%s)", run->path, m->minus,
+        occ_errf(err, errlen, 2, "%s: channel '%s' (%s) cannot be subtracted from '%s' (%s)", run->path, m->minus,
              rp_run_unit(run, col2), m->channel, u);
         return NULL;
     }
     rp_unit du = *mu;
     if (disp_unit && disp_unit[0] && rp_unit_find(disp_unit, &du) != 0) du = *mu;
     if (strcmp(du.base, mu->base) != 0 || du.order != mu->order) {
-        fail(err, errlen, "unit '%s' does not fit channel '%s' in '%s'", disp_unit, m->channel, u);
+        occ_errf(err, errlen, 2, "unit '%s' does not fit channel '%s' in '%s'", disp_unit, m->channel, u);
         return NULL;
     }
     double *y = malloc((size_t)run->n * sizeof *y);
     if (!y) {
-        fail(err, errlen, "out of memory");
+        occ_errf(err, errlen, 2, "out of memory");
         return NULL;
     }
     const double *a = run->table->cols[col], *b = col2 ? run->table->cols[col2] : NULL;
@@ -294,7 +283,7 @@ static double *model_values(const rp_run *run, const rp_map *m, const char *disp
     for (int i = 0; i < run->n; i++) y[i] += m->offset - y0;
     char msg[512];
     if (m->cfc > 0 && occ_cfc_filter(y, run->n, run->dt, m->cfc, y, msg, sizeof msg)) {
-        fail(err, errlen, "%s: channel '%s': CFC %g: %s", run->path, m->channel, m->cfc, msg);
+        occ_errf(err, errlen, 2, "%s: channel '%s': CFC %g: %s", run->path, m->channel, m->cfc, msg);
         free(y);
         return NULL;
     }
@@ -365,10 +354,10 @@ static int rate_slice(const rating_in *in, const double *y, rp_entry *e, char *e
     int have_band = in->sl != NULL, st = 0;
     if (have_band && make_corridor(in->x, in->c, in->sl, in->sh, in->n, in->k_inner, in->k_outer, &cor)) {
         corridor_release(&cor);
-        return fail(err, errlen, "out of memory");
+        return occ_errf(err, errlen, 2, "out of memory");
     }
     if (have_band && occ_corridor_score(&cor, y, CORRIDOR_EXPONENT, &e->corridor, msg, sizeof msg))
-        st = fail(err, errlen, "corridor score: %s", msg);
+        st = occ_errf(err, errlen, 2, "corridor score: %s", msg);
     occ_rating r;
     memset(&r, 0, sizeof r);
     if (!st && in->metric == RP_METRIC_CORA && have_band) {
@@ -376,11 +365,11 @@ static int rate_slice(const rating_in *in, const double *y, rp_entry *e, char *e
         occ_cora_def d = occ_cora_def_default();
         d.k = 2;
         r.metric = OCC_METRIC_CORA;
-        if (occ_cora_corridor(&cor, y, &d, &r.cora, msg, sizeof msg)) st = fail(err, errlen, "cora: %s", msg);
+        if (occ_cora_corridor(&cor, y, &d, &r.cora, msg, sizeof msg)) st = occ_errf(err, errlen, 2, "cora: %s", msg);
         r.value = r.cora.cora;
     } else if (!st && in->metric != RP_METRIC_CORRIDOR) {
         if (occ_rate((occ_rating_metric)in->metric, NULL, in->c, y, in->n, &r, msg, sizeof msg))
-            st = fail(err, errlen, "%s: %s", rp_metric_name(in->metric), msg);
+            st = occ_errf(err, errlen, 2, "%s: %s", rp_metric_name(in->metric), msg);
     }
     if (have_band) corridor_release(&cor);
     if (st) return st;
@@ -457,12 +446,12 @@ static int rate_each_subject(const rp_channel_def *def, const ref_data *d, int f
 {
     occ_time_curve sim = {d->x + first, ys, count};
     occ_time_curve *subj = calloc((size_t)d->k, sizeof *subj);
-    if (!subj) return fail(err, errlen, "out of memory");
+    if (!subj) return occ_errf(err, errlen, 2, "out of memory");
     for (int j = 0; j < d->k; j++) subj[j] = (occ_time_curve){d->x + first, d->subj[j] + first, count};
     char msg[512];
     int st = occ_rate_subjects((occ_rating_metric)def->metric, NULL, &sim, subj, d->k, NULL, &e->subjects, msg, sizeof msg);
     free(subj);
-    if (st) return fail(err, errlen, "ratings against the subjects: %s", msg);
+    if (st) return occ_errf(err, errlen, 2, "ratings against the subjects: %s", msg);
     e->has_subjects = 1;
     return 0;
 }
@@ -476,21 +465,21 @@ static int eval_channel(const rp_channel_def *def, const rp_run *run, rp_entry *
     ref_data d;
     int st = ref_load(&def->ref, 0, &mu, &d, err, errlen);
     if (!st && def->map.cfc > 0) st = ref_filter(&d, def->map.cfc, def->ref.file, err, errlen);
-    if (!st && !(d.dt > 0)) st = fail(err, errlen, "%s: the reference grid must be uniform within %g %% to be rated", def->ref.file, 100 * GRID_TOL);
+    if (!st && !(d.dt > 0)) st = occ_errf(err, errlen, 2, "%s: the reference grid must be uniform within %g %% to be rated", def->ref.file, 100 * GRID_TOL);
     double *y = st ? NULL : model_values(run, &def->map, d.unit, &mu, err, errlen);
     if (!st && !y) st = 2;
     int first = 0, count = 0;
     if (!st && interval_slice(&d, run, def->map.t0, def->map.t1, &first, &count))
-        st = fail(err, errlen, "the interval [%g, %g] s holds %d reference samples inside the run (at least 3 needed)",
+        st = occ_errf(err, errlen, 2, "the interval [%g, %g] s holds %d reference samples inside the run (at least 3 needed)",
                   def->map.t0, def->map.t1, count);
     double *ys = st ? NULL : malloc((size_t)count * sizeof *ys);
-    if (!st && !ys) st = fail(err, errlen, "out of memory");
+    if (!st && !ys) st = occ_errf(err, errlen, 2, "out of memory");
     if (!st) {
         char msg[512];
         occ_time_curve rc = {d.x + first, d.center + first, count}, sc = {run->t, y, run->n};
         int f2 = 0, c2 = 0;
         if (occ_rating_resample(&rc, &sc, &f2, &c2, ys, msg, sizeof msg) || c2 != count)
-            st = fail(err, errlen, "resampling the model onto the reference grid: %s", c2 != count ? "partial overlap" : msg);
+            st = occ_errf(err, errlen, 2, "resampling the model onto the reference grid: %s", c2 != count ? "partial overlap" : msg);
     }
     if (!st) {
         rating_in in = {d.x + first, d.center + first, d.sd_lo ? d.sd_lo + first : NULL, d.sd_hi ? d.sd_hi + first : NULL,
@@ -503,7 +492,7 @@ static int eval_channel(const rp_channel_def *def, const rp_run *run, rp_entry *
         e->n_used = count;
         e->x0 = d.x[first];
         e->x1 = d.x[first + count - 1];
-        if (plot_reference(&e->pd, &d, first, count, def->k_inner, def->k_outer)) st = fail(err, errlen, "out of memory");
+        if (plot_reference(&e->pd, &d, first, count, def->k_inner, def->k_outer)) st = occ_errf(err, errlen, 2, "out of memory");
     }
     /* the model at its own samples over the interval, for the plot */
     if (!st) {
@@ -513,7 +502,7 @@ static int eval_channel(const rp_channel_def *def, const rp_run *run, rp_entry *
         e->pd.n_model = n;
         e->pd.x_model = dup_array(run->t + a, n);
         e->pd.y_model = dup_array(y + a, n);
-        if (!e->pd.x_model || !e->pd.y_model) st = fail(err, errlen, "out of memory");
+        if (!e->pd.x_model || !e->pd.y_model) st = occ_errf(err, errlen, 2, "out of memory");
     }
     free(y);
     free(ys);
@@ -539,7 +528,7 @@ static int tf_lines(const rp_xfer_def *x, const char *scenario, double **lines, 
     *lines = f ? dup_array(f, *n) : NULL;
     occ_scenario_free(s);
     if (!f) return 2;
-    return *lines ? 0 : fail(err, errlen, "out of memory");
+    return *lines ? 0 : occ_errf(err, errlen, 2, "out of memory");
 }
 
 static int eval_tf(const rp_xfer_def *x, const char *scenario, const rp_run *run, tf_result *out, char *err,
@@ -568,7 +557,7 @@ static int eval_tf(const rp_xfer_def *x, const char *scenario, const rp_run *run
     out->f = malloc((size_t)h.n * sizeof(double));
     out->gain = malloc((size_t)h.n * sizeof(double));
     out->coh = malloc((size_t)h.n * sizeof(double));
-    if (!out->f || !out->gain || !out->coh) st = fail(err, errlen, "out of memory");
+    if (!out->f || !out->gain || !out->coh) st = occ_errf(err, errlen, 2, "out of memory");
     /* keep the lines with a usable estimate, in increasing frequency (multisine lines are sorted by the signal) */
     for (int i = 0; i < h.n && !st; i++) {
         if (!(h.f[i] > 0) || !isfinite(h.gain[i]) || h.coherence[i] < x->min_coherence) continue;
@@ -578,7 +567,7 @@ static int eval_tf(const rp_xfer_def *x, const char *scenario, const rp_run *run
         out->n++;
     }
     occ_frf_free(&h);
-    if (!st && out->n < 1) st = fail(err, errlen, "no usable line (coherence >= %g)", x->min_coherence);
+    if (!st && out->n < 1) st = occ_errf(err, errlen, 2, "no usable line (coherence >= %g)", x->min_coherence);
     return st;
 }
 
@@ -618,7 +607,7 @@ static int eval_transfer(const rp_transfer_def *def, const char *scenario, const
     /* the reference frequencies inside the model's lines */
     int first = -1, count = 0;
     double *ym = st ? NULL : malloc((size_t)d.n * sizeof *ym);
-    if (!st && !ym) st = fail(err, errlen, "out of memory");
+    if (!st && !ym) st = occ_errf(err, errlen, 2, "out of memory");
     for (int i = 0; !st && i < d.n; i++) {
         double g = gain_at(&t, d.x[i]);
         if (!isfinite(g)) {
@@ -629,7 +618,7 @@ static int eval_transfer(const rp_transfer_def *def, const char *scenario, const
         ym[count++] = g;
     }
     if (!st && count < 3)
-        st = fail(err, errlen, "%d reference frequencies lie within the model's lines %g .. %g Hz (at least 3 needed)",
+        st = occ_errf(err, errlen, 2, "%d reference frequencies lie within the model's lines %g .. %g Hz (at least 3 needed)",
                   count, t.f[0], t.f[t.n - 1]);
     if (!st) {
         rating_in in = {d.x + first, d.center + first, d.sd_lo ? d.sd_lo + first : NULL, d.sd_hi ? d.sd_hi + first : NULL,
@@ -642,7 +631,7 @@ static int eval_transfer(const rp_transfer_def *def, const char *scenario, const
         e->x0 = d.x[first];
         e->x1 = d.x[first + count - 1];
         if (plot_reference(&e->pd, &d, first, count, def->k_inner, def->k_outer) || plot_tf_model(&e->pd, &t))
-            st = fail(err, errlen, "out of memory");
+            st = occ_errf(err, errlen, 2, "out of memory");
     }
     free(ym);
     ref_free(&d);
@@ -684,7 +673,7 @@ static int scalar_of_channel(const rp_scalar_def *def, const rp_run *run, rp_ent
     while (a < run->n && run->t[a] < def->map.t0 - 1e-9) a++;
     while (a + n < run->n && run->t[a + n] <= def->map.t1 + 1e-9) n++;
     int st = 0;
-    if (n < 1) st = fail(err, errlen, "no sample of the run in the interval [%g, %g] s", def->map.t0, def->map.t1);
+    if (n < 1) st = occ_errf(err, errlen, 2, "no sample of the run in the interval [%g, %g] s", def->map.t0, def->map.t1);
     if (!st) {
         reduce_channel(def->reduce, y + a, n, &e->value);
         e->n_used = n;
@@ -703,7 +692,7 @@ static int reduce_tf(const rp_scalar_def *def, const tf_result *t, rp_entry *e, 
         e->x0 = e->x1 = def->frequency;
         snprintf(e->unit, sizeof e->unit, "1");
         if (!isfinite(e->value))
-            return fail(err, errlen, "%g Hz is outside the estimated lines %g .. %g Hz", def->frequency, t->f[0], t->f[t->n - 1]);
+            return occ_errf(err, errlen, 2, "%g Hz is outside the estimated lines %g .. %g Hz", def->frequency, t->f[0], t->f[t->n - 1]);
         return 0;
     }
     int best = -1, n = 0;
@@ -713,7 +702,7 @@ static int reduce_tf(const rp_scalar_def *def, const tf_result *t, rp_entry *e, 
         int better = best < 0 || (def->reduce == RP_RED_MIN_GAIN ? t->gain[i] < t->gain[best] : t->gain[i] > t->gain[best]);
         if (better) best = i;
     }
-    if (best < 0) return fail(err, errlen, "no estimated line in the band %g .. %g Hz", def->f0, def->f1);
+    if (best < 0) return occ_errf(err, errlen, 2, "no estimated line in the band %g .. %g Hz", def->f0, def->f1);
     e->value = def->reduce == RP_RED_PEAK_FREQUENCY ? t->f[best] : t->gain[best];
     snprintf(e->unit, sizeof e->unit, "%s", def->reduce == RP_RED_PEAK_FREQUENCY ? "Hz" : "1");
     e->n_used = n;
@@ -812,7 +801,7 @@ int rp_eval_case(const rp_case *c, const char *run_path, rp_case_result *out, ch
 {
     int n = c->n_channels + c->n_scalars + c->n_transfers;
     out->entries = calloc((size_t)n, sizeof *out->entries);
-    if (!out->entries) return fail(err, errlen, "out of memory"), 1;
+    if (!out->entries) return occ_errf(err, errlen, 2, "out of memory"), 1;
     out->n_entries = n;
     for (int i = 0; i < n; i++) {
         rp_entry_kind k = i < c->n_channels ? RP_ENTRY_CHANNEL : i < c->n_channels + c->n_scalars ? RP_ENTRY_SCALAR : RP_ENTRY_TRANSFER;

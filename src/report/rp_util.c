@@ -1,6 +1,7 @@
 /* rp_util.c - text buffers, atomic output, escaping, folders and units; see rp_util.h. */
 #define _POSIX_C_SOURCE 200809L
 #include "report/rp_util.h"
+#include "util/errf.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -118,22 +119,13 @@ void rp_buf_json_number(rp_buf *b, double v)
 
 /* ------------------------------------------------------------------ files */
 
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || !errlen) return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
-
 int rp_write_atomic(const char *path, const void *data, size_t n, char *err, size_t errlen)
 {
     char tmp[4200];
     snprintf(tmp, sizeof tmp, "%s.tmp-%ld", path, (long)getpid());
     int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) {
-        set_err(err, errlen, "%s: cannot write: %s", path, strerror(errno));
+        occ_errf(err, errlen, 0, "%s: cannot write: %s", path, strerror(errno));
         return 1;
     }
     const char *p = data;
@@ -150,7 +142,7 @@ int rp_write_atomic(const char *path, const void *data, size_t n, char *err, siz
     if (!ok || rename(tmp, path) != 0) {
         if (ok) saved = errno;
         unlink(tmp);
-        set_err(err, errlen, "%s: cannot write: %s", path, strerror(saved));
+        occ_errf(err, errlen, 0, "%s: cannot write: %s", path, strerror(saved));
         return 1;
     }
     return 0;
@@ -162,7 +154,7 @@ int rp_read_file(const char *path, char **data, size_t *n, char *err, size_t err
     *n = 0;
     FILE *f = fopen(path, "rb");
     if (!f) {
-        set_err(err, errlen, "%s: cannot read: %s", path, strerror(errno));
+        occ_errf(err, errlen, 0, "%s: cannot read: %s", path, strerror(errno));
         return 1;
     }
     rp_buf b = {0};
@@ -173,7 +165,7 @@ int rp_read_file(const char *path, char **data, size_t *n, char *err, size_t err
     fclose(f);
     if (bad) {
         rp_buf_free(&b);
-        set_err(err, errlen, "%s: cannot read the file", path);
+        occ_errf(err, errlen, 0, "%s: cannot read the file", path);
         return 1;
     }
     if (!b.s) rp_buf_add(&b, "");
@@ -193,14 +185,14 @@ int rp_mkdir_p(const char *path, char *err, size_t errlen)
         char c = p[i];
         p[i] = 0;
         if (mkdir(p, 0755) != 0 && errno != EEXIST) {
-            set_err(err, errlen, "%s: cannot create the folder: %s", p, strerror(errno));
+            occ_errf(err, errlen, 0, "%s: cannot create the folder: %s", p, strerror(errno));
             return 1;
         }
         p[i] = c;
     }
     struct stat st;
     if (stat(path, &st) != 0 || !S_ISDIR(st.st_mode)) {
-        set_err(err, errlen, "%s: not a folder", path);
+        occ_errf(err, errlen, 0, "%s: not a folder", path);
         return 1;
     }
     return 0;

@@ -42,9 +42,9 @@
 #include "occusim/signal.h"
 
 #include "util/csv_table.h"
+#include "util/errf.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -89,14 +89,6 @@ struct occ_signal {
 };
 
 /* ---- messages ---- */
-
-static void set_msg(char *msg, size_t len, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(msg, len, fmt, ap);
-    va_end(ap);
-}
 
 /* The final message: "WHERE: MSG", or MSG alone without a where (NULL or ""). */
 static void report(char *err, size_t errlen, const char *where, const char *msg)
@@ -166,7 +158,7 @@ static int need_finite(const char *kind, const char *what, double v, char *msg, 
 {
     if (isfinite(v))
         return 0;
-    set_msg(msg, len, "%s: %s is not finite (%g)", kind, what, v);
+    occ_errf(msg, len, 0, "%s: %s is not finite (%g)", kind, what, v);
     return -1;
 }
 
@@ -174,26 +166,26 @@ static int need_positive(const char *kind, const char *what, double v, char *msg
 {
     if (isfinite(v) && v > 0)
         return 0;
-    set_msg(msg, len, "%s: %s must be > 0 (got %g)", kind, what, v);
+    occ_errf(msg, len, 0, "%s: %s must be > 0 (got %g)", kind, what, v);
     return -1;
 }
 
 static int check_csv_def(const occ_signal_def *d, char *msg, size_t len)
 {
     if (!d->csv_path || !*d->csv_path) {
-        set_msg(msg, len, "csv: no file given");
+        occ_errf(msg, len, 0, "csv: no file given");
         return -1;
     }
     if (need_finite("csv", "units", d->units, msg, len))
         return -1;
     if (d->units == 0) {
-        set_msg(msg, len, "csv: units must be non-zero (an unknown unit name gives 0)");
+        occ_errf(msg, len, 0, "csv: units must be non-zero (an unknown unit name gives 0)");
         return -1;
     }
     if (need_positive("csv", "time_units", d->time_units, msg, len))
         return -1;
     if (!d->column && d->column_index < 0) {
-        set_msg(msg, len, "csv: column_index must be >= 0 (got %d)", d->column_index);
+        occ_errf(msg, len, 0, "csv: column_index must be >= 0 (got %d)", d->column_index);
         return -1;
     }
     return 0;
@@ -206,15 +198,15 @@ static int check_band_def(const occ_signal_def *d, const char *k, char *msg, siz
         need_finite(k, "f_max", d->f_max, msg, len))
         return -1;
     if (d->f_max <= d->f_min) {
-        set_msg(msg, len, "%s: f_max must be > f_min (got %g <= %g)", k, d->f_max, d->f_min);
+        occ_errf(msg, len, 0, "%s: f_max must be > f_min (got %g <= %g)", k, d->f_max, d->f_min);
         return -1;
     }
     if (d->amplitude < 0) {
-        set_msg(msg, len, "%s: amplitude (r.m.s.) must be >= 0 (got %g)", k, d->amplitude);
+        occ_errf(msg, len, 0, "%s: amplitude (r.m.s.) must be >= 0 (got %g)", k, d->amplitude);
         return -1;
     }
     if (d->kind == OCC_SIGNAL_MULTISINE && (d->n_lines < 0 || d->n_lines > MAX_LINES)) {
-        set_msg(msg, len, "%s: n_lines must be in [0, %d] (got %d)", k, (int)MAX_LINES,
+        occ_errf(msg, len, 0, "%s: n_lines must be in [0, %d] (got %d)", k, (int)MAX_LINES,
                 d->n_lines);
         return -1;
     }
@@ -240,7 +232,7 @@ static int check_integrated_def(const occ_signal_def *d, const char *k, char *ms
 {
     if (d->kind == OCC_SIGNAL_CONSTANT || d->kind == OCC_SIGNAL_STEP) {
         if (!(isfinite(d->duration) && d->duration > 0)) {
-            set_msg(msg, len, "%s: duration must be > 0 (got %g): it is the sampled horizon "
+            occ_errf(msg, len, 0, "%s: duration must be > 0 (got %g): it is the sampled horizon "
                     "of a signal integrated as a velocity or acceleration", k, d->duration);
             return -1;
         }
@@ -249,7 +241,7 @@ static int check_integrated_def(const occ_signal_def *d, const char *k, char *ms
         return -1;
     double m = sample_intervals(d);
     if (m >= MAX_SAMPLES) {
-        set_msg(msg, len, "%s: %g s sampled every %g s needs %.0f samples (at most %d)",
+        occ_errf(msg, len, 0, "%s: %g s sampled every %g s needs %.0f samples (at most %d)",
                 k, horizon(d), d->sample_dt, m + 1, (int)MAX_SAMPLES);
         return -1;
     }
@@ -276,12 +268,12 @@ static int check_generated_def(const occ_signal_def *d, char *msg, size_t len)
 static int check_def(const occ_signal_def *d, char *msg, size_t len)
 {
     if ((unsigned)d->kind > (unsigned)OCC_SIGNAL_NOISE) {
-        set_msg(msg, len, "unknown signal kind %d", (int)d->kind);
+        occ_errf(msg, len, 0, "unknown signal kind %d", (int)d->kind);
         return -1;
     }
     const char *k = kind_name(d->kind);
     if ((unsigned)d->quantity > (unsigned)OCC_QUANTITY_ACCELERATION) {
-        set_msg(msg, len, "%s: unknown quantity %d", k, (int)d->quantity);
+        occ_errf(msg, len, 0, "%s: unknown quantity %d", k, (int)d->quantity);
         return -1;
     }
     if (need_finite(k, "scale", d->scale, msg, len) ||
@@ -546,12 +538,12 @@ static int band_range(const occ_signal_def *d, double *k_lo, double *k_hi, char 
     *k_lo = ceil(d->f_min * d->period * (1 - 1e-12));
     *k_hi = floor(d->f_max * d->period * (1 + 1e-12));
     if (*k_hi < *k_lo) {
-        set_msg(msg, len, "%s: no line k/period in [f_min, f_max] = [%g, %g] Hz "
+        occ_errf(msg, len, 0, "%s: no line k/period in [f_min, f_max] = [%g, %g] Hz "
                 "(line spacing 1/period = %g Hz)", k, d->f_min, d->f_max, 1 / d->period);
         return -1;
     }
     if (*k_hi - *k_lo + 1 > MAX_LINES) {
-        set_msg(msg, len, "%s: %.0f lines in the band (at most %d)", k,
+        occ_errf(msg, len, 0, "%s: %.0f lines in the band (at most %d)", k,
                 *k_hi - *k_lo + 1, (int)MAX_LINES);
         return -1;
     }
@@ -605,7 +597,7 @@ static int setup_sines(occ_signal *sig, const occ_signal_def *d, char *msg, size
     if (d->kind == OCC_SIGNAL_MULTISINE && d->n_lines > 0 && d->n_lines < cap)
         cap = d->n_lines;
     if (sines_alloc(&sig->s, cap, d->period)) {
-        set_msg(msg, len, "%s: out of memory", kind_name(d->kind));
+        occ_errf(msg, len, 0, "%s: out of memory", kind_name(d->kind));
         return -1;
     }
     /* the line numbers go into freq first and are turned into frequencies in place */
@@ -626,11 +618,11 @@ static int find_column(const occ_csv_table *tab, const char *name, int index, in
 {
     *col = name ? occ_csv_column(tab, name) : index;
     if (name && *col < 0) {
-        set_msg(msg, len, "%s:%d: column '%s' not found", tab->path, tab->header_line, name);
+        occ_errf(msg, len, 0, "%s:%d: column '%s' not found", tab->path, tab->header_line, name);
         return -1;
     }
     if (*col >= tab->n_cols) {
-        set_msg(msg, len, "%s:%d: column index %d out of range (%d columns)",
+        occ_errf(msg, len, 0, "%s:%d: column index %d out of range (%d columns)",
                 tab->path, tab->header_line, index, tab->n_cols);
         return -1;
     }
@@ -645,12 +637,12 @@ static int csv_samples(ptable *tb, double *y, const occ_csv_table *tab, int tc, 
         tb->t[r] = tab->cols[tc][r] * d->time_units;
         y[r] = tab->cols[vc][r] * d->units * d->scale;
         if (!isfinite(tb->t[r]) || !isfinite(y[r])) {
-            set_msg(msg, len, "%s:%d: value overflows after unit conversion",
+            occ_errf(msg, len, 0, "%s:%d: value overflows after unit conversion",
                     tab->path, tab->row_line[r]);
             return -1;
         }
         if (r > 0 && !(tb->t[r] > tb->t[r - 1])) {
-            set_msg(msg, len, "%s:%d: time %.17g is not after the previous time %.17g (line %d)",
+            occ_errf(msg, len, 0, "%s:%d: time %.17g is not after the previous time %.17g (line %d)",
                     tab->path, tab->row_line[r], tab->cols[tc][r], tab->cols[tc][r - 1],
                     tab->row_line[r - 1]);
             return -1;
@@ -670,19 +662,19 @@ static int load_csv(occ_signal *sig, const occ_signal_def *d, char *msg, size_t 
         find_column(tab, d->column, d->column_index, &vc, msg, len))
         goto done;
     if (tab->n_rows < 2) {
-        set_msg(msg, len, "%s:%d: a history needs at least 2 data rows", tab->path,
+        occ_errf(msg, len, 0, "%s:%d: a history needs at least 2 data rows", tab->path,
                 tab->row_line[0]);
         goto done;
     }
     y = malloc((size_t)tab->n_rows * sizeof *y);
     if (!y || table_alloc(&sig->tab, tab->n_rows)) {
-        set_msg(msg, len, "%s: out of memory", tab->path);
+        occ_errf(msg, len, 0, "%s: out of memory", tab->path);
         goto done;
     }
     if (csv_samples(&sig->tab, y, tab, tc, vc, d, msg, len))
         goto done;
     if (table_build(&sig->tab, d->quantity, y)) {
-        set_msg(msg, len, "%s: out of memory", tab->path);
+        occ_errf(msg, len, 0, "%s: out of memory", tab->path);
         goto done;
     }
     sig->tabulated = 1;
@@ -701,7 +693,7 @@ static int table_sample(occ_signal *sig, const occ_signal_def *d, char *msg, siz
     double *y = malloc(((size_t)m + 1) * sizeof *y);
     if (!y || table_alloc(&sig->tab, m + 1)) {
         free(y);
-        set_msg(msg, len, "%s: out of memory", kind_name(d->kind));
+        occ_errf(msg, len, 0, "%s: out of memory", kind_name(d->kind));
         return -1;
     }
     for (int i = 0; i <= m; i++) {
@@ -713,7 +705,7 @@ static int table_sample(occ_signal *sig, const occ_signal_def *d, char *msg, siz
     int rc = table_build(&sig->tab, d->quantity, y);
     free(y);
     if (rc) {
-        set_msg(msg, len, "%s: out of memory", kind_name(d->kind));
+        occ_errf(msg, len, 0, "%s: out of memory", kind_name(d->kind));
         return -1;
     }
     sig->tabulated = 1;

@@ -1,23 +1,13 @@
 /* csv_table.c - numeric CSV tables; see csv_table.h. */
 #include "util/csv_table.h"
+#include "util/errf.h"
 
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-static void set_err(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (!err || errlen == 0)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, errlen, fmt, ap);
-    va_end(ap);
-}
 
 static char *dup_string(const char *s)
 {
@@ -155,18 +145,18 @@ static int read_header(occ_csv_table *t, char *line, int lineno, char *err, size
     for (int c = 0; c < t->n_cols; c++) {
         char *cell = next_cell(&line);
         if (!*cell) {
-            set_err(err, errlen, "%s:%d: column %d has no name", t->path, lineno, c + 1);
+            occ_errf(err, errlen, 0, "%s:%d: column %d has no name", t->path, lineno, c + 1);
             return -1;
         }
         int prev = occ_csv_column(t, cell);
         if (prev >= 0) {
-            set_err(err, errlen, "%s:%d: duplicate column name '%s' (columns %d and %d)",
+            occ_errf(err, errlen, 0, "%s:%d: duplicate column name '%s' (columns %d and %d)",
                     t->path, lineno, cell, prev + 1, c + 1);
             return -1;
         }
         t->names[c] = dup_string(cell);
         if (!t->names[c]) {
-            set_err(err, errlen, "%s: out of memory", t->path);
+            occ_errf(err, errlen, 0, "%s: out of memory", t->path);
             return -1;
         }
     }
@@ -177,19 +167,19 @@ static int read_units(occ_csv_table *t, char *line, int lineno, char *err, size_
 {
     int n = count_cells(line);
     if (n != t->n_cols) {
-        set_err(err, errlen, "%s:%d: units row: expected %d cells, found %d",
+        occ_errf(err, errlen, 0, "%s:%d: units row: expected %d cells, found %d",
                 t->path, lineno, t->n_cols, n);
         return -1;
     }
     t->units = calloc((size_t)t->n_cols, sizeof *t->units);
     if (!t->units) {
-        set_err(err, errlen, "%s: out of memory", t->path);
+        occ_errf(err, errlen, 0, "%s: out of memory", t->path);
         return -1;
     }
     for (int c = 0; c < t->n_cols; c++) {
         t->units[c] = dup_string(next_cell(&line));
         if (!t->units[c]) {
-            set_err(err, errlen, "%s: out of memory", t->path);
+            occ_errf(err, errlen, 0, "%s: out of memory", t->path);
             return -1;
         }
     }
@@ -200,7 +190,7 @@ static int read_row(occ_csv_table *t, char *line, int lineno, char *err, size_t 
 {
     int n = count_cells(line);
     if (n != t->n_cols) {
-        set_err(err, errlen, "%s:%d: expected %d numbers, found %d", t->path, lineno, t->n_cols, n);
+        occ_errf(err, errlen, 0, "%s:%d: expected %d numbers, found %d", t->path, lineno, t->n_cols, n);
         return -1;
     }
     int r = t->n_rows;
@@ -208,16 +198,16 @@ static int read_row(occ_csv_table *t, char *line, int lineno, char *err, size_t 
         char *cell = next_cell(&line);
         double v;
         if (!*cell) {
-            set_err(err, errlen, "%s:%d: empty cell in column '%s'", t->path, lineno, t->names[c]);
+            occ_errf(err, errlen, 0, "%s:%d: empty cell in column '%s'", t->path, lineno, t->names[c]);
             return -1;
         }
         if (!read_number(cell, &v)) {
-            set_err(err, errlen, "%s:%d: '%s' is not a number (column '%s')",
+            occ_errf(err, errlen, 0, "%s:%d: '%s' is not a number (column '%s')",
                     t->path, lineno, cell, t->names[c]);
             return -1;
         }
         if (!isfinite(v)) {
-            set_err(err, errlen, "%s:%d: '%s' is not a finite number (column '%s')",
+            occ_errf(err, errlen, 0, "%s:%d: '%s' is not a finite number (column '%s')",
                     t->path, lineno, cell, t->names[c]);
             return -1;
         }
@@ -244,16 +234,16 @@ static occ_csv_table *parse_buffer(char *buf, size_t len, const char *name,
 
     char *line = next_line(&cur, &has_nul);
     if (!line) {
-        set_err(err, errlen, "%s: empty file", name);
+        occ_errf(err, errlen, 0, "%s: empty file", name);
         return NULL;
     }
     if (has_nul) {
-        set_err(err, errlen, "%s:%d: NUL byte (not a text file)", name, cur.line);
+        occ_errf(err, errlen, 0, "%s:%d: NUL byte (not a text file)", name, cur.line);
         return NULL;
     }
     occ_csv_table *t = table_new(name, count_cells(line), cap);
     if (!t) {
-        set_err(err, errlen, "%s: out of memory", name);
+        occ_errf(err, errlen, 0, "%s: out of memory", name);
         return NULL;
     }
     if (read_header(t, line, cur.line, err, errlen))
@@ -261,7 +251,7 @@ static occ_csv_table *parse_buffer(char *buf, size_t len, const char *name,
     int last_line = cur.line; /* of the header or units row, for "no data rows" */
     while ((line = next_line(&cur, &has_nul))) {
         if (has_nul) {
-            set_err(err, errlen, "%s:%d: NUL byte (not a text file)", name, cur.line);
+            occ_errf(err, errlen, 0, "%s:%d: NUL byte (not a text file)", name, cur.line);
             goto fail;
         }
         if (t->n_rows == 0 && !t->units && !all_numbers(line)) {
@@ -273,7 +263,7 @@ static occ_csv_table *parse_buffer(char *buf, size_t len, const char *name,
         }
     }
     if (t->n_rows == 0) {
-        set_err(err, errlen, "%s:%d: no data rows", name, last_line);
+        occ_errf(err, errlen, 0, "%s:%d: no data rows", name, last_line);
         goto fail;
     }
     return t;
@@ -287,7 +277,7 @@ occ_csv_table *occ_csv_parse(const char *text, size_t len, const char *name,
 {
     char *buf = malloc(len + 1);
     if (!buf) {
-        set_err(err, errlen, "%s: out of memory", name);
+        occ_errf(err, errlen, 0, "%s: out of memory", name);
         return NULL;
     }
     memcpy(buf, text, len);
@@ -302,7 +292,7 @@ static char *slurp(const char *path, size_t *len, char *err, size_t errlen)
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
-        set_err(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        occ_errf(err, errlen, 0, "%s: cannot open: %s", path, strerror(errno));
         return NULL;
     }
     size_t cap = 1 << 16, n = 0;
@@ -321,9 +311,9 @@ static char *slurp(const char *path, size_t *len, char *err, size_t errlen)
         cap *= 2;
     }
     if (!buf) {
-        set_err(err, errlen, "%s: out of memory", path);
+        occ_errf(err, errlen, 0, "%s: out of memory", path);
     } else if (ferror(f)) {
-        set_err(err, errlen, "%s: read error", path);
+        occ_errf(err, errlen, 0, "%s: read error", path);
         free(buf);
         buf = NULL;
     }
