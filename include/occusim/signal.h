@@ -96,9 +96,11 @@ const double *occ_signal_lines(const occ_signal *sig, int *n_lines);
 
 void occ_signal_free(occ_signal *sig);
 
-/* SI factor of a unit name: "m" 1, "mm" 1e-3, "s" 1, "ms" 1e-3, "deg" pi/180, "rad" 1,
- * "g" 9.80665, "m/s", "mm/s", "m/s^2", "mm/s^2", "deg/s", "rad/s", "deg/s^2", "rad/s^2",
- * "N", "kN", "N*m" (also "Nm"), "1". Returns 0 for an unknown name. */
+/* SI factor of a unit name: "m" 1, "mm" 1e-3, "cm" 1e-2, "s" 1, "ms" 1e-3, "deg" pi/180,
+ * "rad" 1, "g" 9.80665, "m/s", "mm/s", "m/s^2", "mm/s^2", "deg/s", "rad/s", "deg/s^2",
+ * "rad/s^2", "N", "kN", "N*m" (also "Nm"); for contact and belt laws "Pa", "kPa", "MPa",
+ * "N/m", "N/mm", "kN/m", "N s/m" (also "N*s/m", "Ns/m"), "kN s/m" (also "kN*s/m"), "Pa*s/m",
+ * "kPa*s/m"; "1". Returns 0 for an unknown name. The dimension is not checked. */
 double occ_unit_factor(const char *name);
 
 #ifdef __cplusplus

@@ -16,34 +16,6 @@ static int read_name(occ_yaml *y, yaml_node_t *v, const char *what, char *out, s
     return 1;
 }
 
-/* A damping coefficient: "100 N s/m" (the units table of occ_yaml_number has no viscous
- * units), or anything occ_yaml_number reads. */
-static int read_damping(occ_yaml *y, yaml_node_t *v, double *out)
-{
-    static const struct {
-        const char *unit;
-        double factor;
-    } viscous[] = {{"N s/m", 1}, {"N*s/m", 1}, {"Ns/m", 1}, {"kN s/m", 1e3}, {"kN*s/m", 1e3}};
-    const char *s = occ_yaml_str(v);
-    for (size_t i = 0; s && i < sizeof viscous / sizeof viscous[0]; i++) {
-        size_t ls = strlen(s), lu = strlen(viscous[i].unit);
-        if (ls <= lu || strcmp(s + ls - lu, viscous[i].unit) != 0) continue;
-        char number[64];
-        if (ls - lu >= sizeof number) continue;
-        memcpy(number, s, ls - lu);
-        number[ls - lu] = 0;
-        char *end;
-        errno = 0;
-        double x = strtod(number, &end);
-        while (*end == ' ') end++;
-        if (end == number || *end || errno == ERANGE) continue; /* e.g. "1 kN s/m" against "N s/m" */
-        if (!isfinite(x)) return occ_yaml_fail(y, v, "'%s' is not a finite number", s);
-        *out = x * viscous[i].factor;
-        return 1;
-    }
-    return occ_yaml_number(y, v, 1.0, out);
-}
-
 /* `law: {strain: [[x, F], ...]}` or `law: {elongation: [[m, N], ...]}`. */
 static int read_law(occ_yaml *y, yaml_node_t *v, const char *what, occ_belt_law *law)
 {
@@ -139,7 +111,7 @@ static int read_one(occ_yaml *y, yaml_node_t *map, occ_belt_def *d)
             return 0;
     }
     if ((v = occ_yaml_get(y, map, "damping")) &&
-        !(read_damping(y, v, &d->damping) && nonnegative(y, v, belt, "damping", "N s/m", d->damping)))
+        !(occ_yaml_number(y, v, 1.0, &d->damping) && nonnegative(y, v, belt, "damping", "N s/m", d->damping)))
         return 0;
     return 1;
 }

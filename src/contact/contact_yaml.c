@@ -9,39 +9,6 @@
 
 #include "contact/contact_law.h"
 
-/* Units of contact laws that the general unit table (occ_unit_factor) does not have. */
-static double contact_unit(const char *u)
-{
-    static const struct {
-        const char *name;
-        double factor;
-    } table[] = {
-        {"Pa", 1},    {"kPa", 1e3},  {"MPa", 1e6},   {"N/m", 1},       {"N/mm", 1e3},
-        {"kN/m", 1e3}, {"N*s/m", 1}, {"Ns/m", 1},    {"Pa*s/m", 1},    {"kPa*s/m", 1e3},
-    };
-    for (size_t i = 0; i < sizeof table / sizeof table[0]; i++)
-        if (strcmp(u, table[i].name) == 0) return table[i].factor;
-    return 0;
-}
-
-static int read_number(occ_yaml *y, yaml_node_t *n, double *out)
-{
-    const char *s = occ_yaml_str(n);
-    if (s) {
-        char *end;
-        errno = 0;
-        double v = strtod(s, &end);
-        while (end != s && *end == ' ') end++;
-        double f = end != s && *end ? contact_unit(end) : 0;
-        if (f != 0 && errno != ERANGE) {
-            if (!isfinite(v)) return occ_yaml_fail(y, n, "'%s' is not a finite number", s);
-            *out = v * f;
-            return 1;
-        }
-    }
-    return occ_yaml_number(y, n, 1, out);
-}
-
 /* [[x, y], ...] with each point's line kept for the curve check. */
 static int read_curve(occ_yaml *y, yaml_node_t *node, const char *law, const char *what, occ_contact_curve *c)
 {
@@ -58,7 +25,8 @@ static int read_curve(occ_yaml *y, yaml_node_t *node, const char *law, const cha
         if (occ_yaml_seq_len(p) != 2)
             return occ_yaml_fail(y, p, "contact law '%s': the %s curve's point %d must be [penetration, value]", law,
                                  what, i + 1);
-        if (!read_number(y, occ_yaml_seq_item(y, p, 0), &c->x[i]) || !read_number(y, occ_yaml_seq_item(y, p, 1), &c->y[i]))
+        if (!occ_yaml_number(y, occ_yaml_seq_item(y, p, 0), 1, &c->x[i]) ||
+            !occ_yaml_number(y, occ_yaml_seq_item(y, p, 1), 1, &c->y[i]))
             return 0;
     }
     char msg[256];
@@ -88,7 +56,7 @@ static int read_unloading(occ_yaml *y, yaml_node_t *node, occ_contact_law_def *l
         return read_curve(y, c, law->name, "unloading", &law->unloading_curve);
     }
     law->unloading = OCC_CONTACT_ENERGY_RATIO;
-    if (!read_number(y, r, &law->energy_ratio)) return 0;
+    if (!occ_yaml_number(y, r, 1, &law->energy_ratio)) return 0;
     if (!(law->energy_ratio > 0 && law->energy_ratio <= 1))
         return occ_yaml_fail(y, r, "contact law '%s': energy_ratio must be in (0, 1] (got %g)", law->name, law->energy_ratio);
     return 1;
@@ -99,7 +67,7 @@ static int read_coefficient(occ_yaml *y, yaml_node_t *map, const char *law, cons
 {
     yaml_node_t *n = occ_yaml_get(y, map, key);
     if (!n) return 1;
-    if (!read_number(y, n, out)) return 0;
+    if (!occ_yaml_number(y, n, 1, out)) return 0;
     if (positive ? !(*out > 0) : !(*out >= 0))
         return occ_yaml_fail(y, n, "contact law '%s': %s must be %s 0 (got %g)", law, key, positive ? ">" : ">=", *out);
     return 1;

@@ -123,11 +123,16 @@ double occ_unit_factor(const char *name)
         const char *name;
         double factor;
     } table[] = {
-        {"m", 1},        {"mm", 1e-3},     {"s", 1},        {"ms", 1e-3},
+        {"m", 1},        {"mm", 1e-3},     {"cm", 1e-2},    {"s", 1},        {"ms", 1e-3},
         {"deg", OCC_PI / 180}, {"rad", 1}, {"g", 9.80665},
         {"m/s", 1},      {"mm/s", 1e-3},   {"m/s^2", 1},    {"mm/s^2", 1e-3},
         {"deg/s", OCC_PI / 180}, {"rad/s", 1}, {"deg/s^2", OCC_PI / 180}, {"rad/s^2", 1},
         {"N", 1},        {"kN", 1e3},      {"N*m", 1},      {"Nm", 1},
+        /* contact and belt laws: stresses, stiffnesses, dampings */
+        {"Pa", 1},       {"kPa", 1e3},     {"MPa", 1e6},
+        {"N/m", 1},      {"N/mm", 1e3},    {"kN/m", 1e3},
+        {"N s/m", 1},    {"N*s/m", 1},     {"Ns/m", 1},     {"kN s/m", 1e3},  {"kN*s/m", 1e3},
+        {"Pa*s/m", 1},   {"kPa*s/m", 1e3},
         {"1", 1},
     };
     if (!name)
