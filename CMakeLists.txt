@@ -52,7 +52,7 @@ target_link_libraries(occusim PUBLIC PkgConfig::ODE PkgConfig::URDFDOM PkgConfig
 # The command's files; a subcommand joins when it is listed here.
 set(OCC_CLI_SOURCES src/cli/main.c src/cli/commands.c src/cli/cmd_rate.c src/cli/cmd_validate.c
                     src/cli/cmd_plot.c src/cli/cmd_tf.c src/cli/cmd_comfort.c
-                    src/cli/cmd_batch.c src/cli/cmd_fit.c)
+                    src/cli/cmd_batch.c src/cli/cmd_fit.c src/cli/cmd_falling_head.c)
 add_executable(occusim_cli ${OCC_CLI_SOURCES})
 set_target_properties(occusim_cli PROPERTIES OUTPUT_NAME occusim)
 target_include_directories(occusim_cli PRIVATE src)

@@ -13,6 +13,7 @@ int occ_cmd_tf(int argc, char **argv);
 int occ_cmd_comfort(int argc, char **argv);
 int occ_cmd_batch(int argc, char **argv);
 int occ_cmd_fit(int argc, char **argv);
+int occ_cmd_falling_head(int argc, char **argv);
 
 /* The options of the spec commands (fit, tf SPEC): SPEC [-o DIR] [-j N] [--mpi]. jobs 0: not
  * given. Returns 0, or 2 after printing "occusim CMD: ..." and the usage to stderr. */

@@ -31,6 +31,9 @@ static const char usage[] =
     "                          DIR/tf_gain.svg (default DIR: runs/<spec name>)\n"
     "  comfort RUN_DIR [--channel NAME]... [--json]\n"
     "                          ISO 2631-1 comfort, motion sickness dose and SVC sickness\n"
+    "  falling-head RUN_DIR --posture supine|prone|sitting [--release S] [--window S] [--json] ...\n"
+    "                          falling-heads metrics: peak accelerations, fall, rotation,\n"
+    "                          first stop, effective neck stiffness S\n"
     "  batch SPEC [-o DIR] [-j N] [--mpi] [--rerun]\n"
     "                          run a batch of scenario variants; writes DIR/summary.csv,\n"
     "                          DIR/batch.h5, DIR/cases/ID/ (default DIR: runs/<spec name>)\n"
@@ -68,6 +71,7 @@ int main(int argc, char **argv)
     if (strcmp(cmd, "comfort") == 0) return occ_cmd_comfort(argc - 2, argv + 2);
     if (strcmp(cmd, "batch") == 0) return occ_cmd_batch(argc - 2, argv + 2);
     if (strcmp(cmd, "fit") == 0) return occ_cmd_fit(argc - 2, argv + 2);
+    if (strcmp(cmd, "falling-head") == 0) return occ_cmd_falling_head(argc - 2, argv + 2);
     fprintf(stderr, "occusim: unknown command '%s'\n%s", cmd, usage);
     return 2;
 }
