@@ -48,6 +48,11 @@ typedef struct occ_sim_def {
                                       (its range ends); default 0.5: explicit Euler's decay factor
                                       1 - h c / I stays >= 0.5 (no step-rate sign flip, stability
                                       limit 2); 0: every damped joint implicit */
+    int merge_fixed;          /* 1 (default): free bodies joined by fixed joints share one ODE
+                                 body (the composite mass at the composite COM) with no ODE
+                                 fixed joint, fewer constraint rows; each body keeps its frame,
+                                 points, geometry, channels and state (docs/architecture.md,
+                                 "Body frames"); 0: one ODE body each, held by ODE fixed joints */
 } occ_sim_def;
 
 occ_sim_def occ_sim_def_default(void);
@@ -193,8 +198,10 @@ void occ_data_peak_speeds(const occ_data *data, double *speed, int *speed_body, 
 
 /* Saved states (a settled occupant reused by later runs). A state file holds, as text with 17
  * significant digits (exact round trip), the model's name and sizes, the time, every body's
- * pose, velocities and last accelerations, every muscle's excitation, activation and fibre
- * length, and named sections of other modules (contact hysteresis, belt lengths: `extra`).
+ * pose, velocities and last accelerations, the ODE state of every merged rigid cluster
+ * (def.merge_fixed), every muscle's excitation, activation and fibre length, and named
+ * sections of other modules (contact hysteresis, belt lengths: `extra`) (docs/formats.md 2.5).
+ * A state saved with the other merge_fixed loads as each body's own state, to rounding.
  * Loading it into data of the same model (created, posture applied, producers registered)
  * restores that state exactly: the steps that follow are those the saving run would have
  * taken. Controllers' internal states are not part of it. The file is written atomically.

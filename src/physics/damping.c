@@ -115,9 +115,9 @@ static void body_inertia_about(const damping_tree *t, int b, const double c[3], 
 /* Moment of inertia of body b about the axis a through the point p (world, current pose). */
 static double inertia_about(const occ_data *d, int b, const double p[3], const double a[3])
 {
-    double R[9], ci[13], Iw[9], Ja[3];
-    get_rotation(d->body[b], R);
-    body_inertia_about(&d->dt, b, dBodyGetPosition(d->body[b]), R, p, ci, Iw);
+    double c[3], R[9], ci[13], Iw[9], Ja[3];
+    body_frame(d, b, c, R);
+    body_inertia_about(&d->dt, b, c, R, p, ci, Iw);
     occ_mat_vec(ci + 4, a, Ja);
     return occ_dot(a, Ja);
 }
@@ -279,14 +279,9 @@ int sim_damping_layout(occ_data *d)
     if (!t->joint_dof || !t->joint_explicit || !t->stiff || !t->kind || !t->base || !t->last_dof || !t->cluster ||
         !t->up || !t->body_inertia)
         return sim_fail(d, "out of memory");
-    /* mass and inertia about the COM in body axes, as ODE holds them */
-    for (int b = 0; b < nb; b++) {
-        dMass ms;
-        dBodyGetMass(d->body[b], &ms);
-        t->body_inertia[10 * b] = ms.mass;
-        for (int i = 0; i < 3; i++)
-            for (int c = 0; c < 3; c++) t->body_inertia[10 * b + 1 + 3 * i + c] = ms.I[4 * i + c];
-    }
+    /* mass and inertia about the COM in link axes, per model body (a merged cluster's ODE body
+     * holds their composite) */
+    for (int b = 0; b < nb; b++) body_mass_params(&m->bodies[b], t->body_inertia + 10 * b);
     int n = mark_members(d);
     size_t nn = n ? (size_t)n : 1, nm = m->n_muscles ? (size_t)m->n_muscles : 1;
     t->dof_parent = malloc(sizeof(int) * nn);
@@ -327,11 +322,11 @@ static void predict_poses(occ_data *d, double h)
     const occ_model *m = d->model;
     damping_tree *t = &d->dt;
     for (int b = 0; b < m->n_bodies; b++) {
-        dBodyID id = d->body[b];
-        double *c = t->pose + 12 * b, *R = c + 3, R0[9], W[9], WR[9];
-        const dReal *x = dBodyGetPosition(id), *v = dBodyGetLinearVel(id), *w = dBodyGetAngularVel(id);
+        double *c = t->pose + 12 * b, *R = c + 3, x[3], v[3], R0[9], W[9], WR[9];
+        const dReal *w = dBodyGetAngularVel(d->body[b]);
+        body_frame(d, b, x, R0);
+        body_com_velocity(d, b, v);
         for (int i = 0; i < 3; i++) c[i] = x[i] + h * v[i];
-        get_rotation(id, R0);
         W[0] = 0, W[1] = -w[2], W[2] = w[1];
         W[3] = w[2], W[4] = 0, W[5] = -w[0];
         W[6] = -w[1], W[7] = w[0], W[8] = 0;
@@ -388,10 +383,27 @@ static void motion_vectors(occ_data *d, const double O[3])
 
 static void inertia_times(const double *ci, const double *s, double F[6]);
 
+/* The force and torque ODE has accumulated on body b's ODE body, about b's COM: counted once,
+ * on the cluster's top, zero on the other members of a merged cluster. */
+static void applied_wrench(const occ_data *d, int b, const double c[3], double f[3], double tq[3])
+{
+    dBodyID id = d->body[b];
+    f[0] = f[1] = f[2] = tq[0] = tq[1] = tq[2] = 0;
+    if (d->owner[b] != b) return;
+    vec_copy(f, dBodyGetForce(id));
+    vec_copy(tq, dBodyGetTorque(id));
+    if (!d->merged[b]) return;
+    const dReal *x = dBodyGetPosition(id);
+    double r[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]}, rf[3];
+    occ_cross(r, f, rf);
+    for (int i = 0; i < 3; i++) tq[i] += rf[i];
+}
+
 /* Per body about O, summed over subtrees: the composite inertia at the predicted poses, and
  * W = momentum now + h * applied wrench (gravity included) - momentum at the end of the step
  * of the body moving rigidly with its base (the base's motion is prescribed). Then
- * S^T W = M x at the end of the step, the velocity-product terms to O(h^2). */
+ * S^T W = M x at the end of the step, the velocity-product terms to O(h^2). The members of a
+ * merged cluster count as the bodies they are: their own mass, COM and COM velocity. */
 static void subtree_sums(occ_data *d, const double O[3], double h)
 {
     const occ_model *m = d->model;
@@ -401,12 +413,13 @@ static void subtree_sums(occ_data *d, const double O[3], double h)
         if (t->base[b] == -2) continue;
         double *ci = t->inert + 13 * b, *W = t->W + 6 * b, ci_now[13], Iw[9];
         dBodyID id = d->body[b];
-        double R[9];
-        get_rotation(id, R);
-        const dReal *x = dBodyGetPosition(id), *v = dBodyGetLinearVel(id), *w = dBodyGetAngularVel(id);
+        double x[3], v[3], R[9], f[3], tq[3];
+        body_frame(d, b, x, R);
+        body_com_velocity(d, b, v);
+        const dReal *w = dBodyGetAngularVel(id);
         body_inertia_about(t, b, x, R, O, ci_now, Iw);
         double mass = ci_now[0], r[3] = {ci_now[1] / mass, ci_now[2] / mass, ci_now[3] / mass};
-        const dReal *f = dBodyGetForce(id), *tq = dBodyGetTorque(id);
+        applied_wrench(d, b, x, f, tq);
         double P[3], L[3], F[3], rP[3], rF[3];
         int gmode = dBodyGetGravityMode(id);
         for (int i = 0; i < 3; i++) P[i] = mass * v[i], F[i] = f[i] + (gmode ? mass * g[i] : 0);
@@ -555,9 +568,10 @@ int sim_damping_apply(occ_data *d, double h)
             dBodyAddTorque(c, f * s[0], f * s[1], f * s[2]);
             if (parent_free) dBodyAddTorque(p, -f * s[0], -f * s[1], -f * s[2]);
         } else {
-            /* both at one point: an internal pair, no couple */
-            const dReal *x = dBodyGetPosition(c);
-            dBodyAddForce(c, f * s[3], f * s[4], f * s[5]);
+            /* both at one point, the child's COM: an internal pair, no couple */
+            double x[3], Rc[9];
+            body_frame(d, jt->child, x, Rc);
+            dBodyAddForceAtPos(c, f * s[3], f * s[4], f * s[5], x[0], x[1], x[2]);
             if (parent_free) dBodyAddForceAtPos(p, -f * s[3], -f * s[4], -f * s[5], x[0], x[1], x[2]);
         }
     }
@@ -570,8 +584,10 @@ double sim_damping_rate(const occ_data *d, int k)
     const double *s = t->s + 6 * k;
     if (t->dof_joint[k] < 0) {
         /* a free root: its COM velocity and its angular velocity */
-        dBodyID b = d->body[t->dof_body[k]];
-        const dReal *v = t->dof_rot[k] ? dBodyGetAngularVel(b) : dBodyGetLinearVel(b);
+        int b = t->dof_body[k];
+        double v[3];
+        if (t->dof_rot[k]) vec_copy(v, dBodyGetAngularVel(d->body[b]));
+        else body_com_velocity(d, b, v);
         const double *a = t->dof_rot[k] ? s : s + 3;
         return a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
     }
@@ -612,6 +628,8 @@ void sim_damping_correct(occ_data *d, double h)
         for (int i = 0; i < 6; i++) V[i] = p >= 0 ? t->W[6 * p + i] : 0;
         for (int k = t->last_dof[b]; k >= 0 && dof_body(d, k) == b; k = t->dof_parent[k])
             for (int i = 0; i < 6; i++) V[i] += t->s[6 * k + i] * t->x[k];
+        /* a merged cluster's members share its top's twist change: applied once, to the ODE body */
+        if (d->owner[b] != b) continue;
         dBodyID id = d->body[b];
         const dReal *x = dBodyGetPosition(id), *v = dBodyGetLinearVel(id), *w = dBodyGetAngularVel(id);
         const dReal *q = dBodyGetQuaternion(id);

@@ -4,17 +4,16 @@
 #include "physics/motion.h"
 #include "physics/sim_internal.h"
 
-/* Body b follows `motion` about the world point pivot0 (its pose now is the motion's zero). */
-static void drive_about(occ_data *d, int b, const occ_motion *motion, const double pivot0[3])
+/* Body b follows `motion` about the world point pivot0 (its pose now is the motion's zero);
+ * moves: its ODE body is placed from this record. */
+static void drive_about(occ_data *d, int b, const occ_motion *motion, const double pivot0[3], int moves)
 {
     driven_body *db = &d->driven[b];
     db->motion = *motion;
     db->active = 1;
-    double p[3], R[9];
-    link_pose(d, b, p, R);
+    db->moves_body = moves;
     vec_copy(db->pivot0, pivot0);
-    vec_copy(db->com0, dBodyGetPosition(d->body[b]));
-    memcpy(db->rot0, R, sizeof R);
+    body_frame(d, b, db->com0, db->rot0);
     dBodySetKinematic(d->body[b]);
 }
 
@@ -29,10 +28,13 @@ int occ_data_drive(occ_data *d, int body, const occ_motion *motion)
     link_pose(d, body, p, R);
     occ_mat_vec(R, motion->pivot, pivot0);
     for (int i = 0; i < 3; i++) pivot0[i] += p[i];
-    drive_about(d, body, motion, pivot0);
+    /* a merged cluster moves as one rigid body with its driven member, the others of it along
+     * (their accelerations are their own) */
+    for (int b = 0; b < m->n_bodies; b++)
+        if (d->owner[b] == d->owner[body]) drive_about(d, b, motion, pivot0, b == body);
     /* what is welded to the root moves as one rigid body with it */
     for (int b = 0; body == m->root && b < m->n_bodies; b++)
-        if (d->welded[b]) drive_about(d, b, motion, pivot0);
+        if (d->welded[b]) drive_about(d, b, motion, pivot0, 1);
     /* before the first step the root goes to its motion at t = 0 at once (a constant tilt is
      * there when the controllers take their references), the others after it by their joint
      * coordinates */
@@ -90,9 +92,13 @@ static void driven_state(occ_data *d, const driven_body *db, double t, double c[
  * joint constraints see the displacement the body really makes during the step. */
 void sim_drive_for_step(occ_data *d, int b, double t, double h)
 {
-    double c0[3], R0[9], c1[3], R1[9], v[3], w[3], a[3], wd[3], dR[9], rv[3];
-    driven_state(d, &d->driven[b], t, c0, R0, v, w, a, wd);
-    driven_state(d, &d->driven[b], t + h, c1, R1, v, w, a, wd);
+    double c[3], R[9], c0[3], R0[9], c1[3], R1[9], v[3], w[3], a[3], wd[3], dR[9], rv[3];
+    if (!d->driven[b].moves_body) return;
+    /* the ODE body's origin and axes (a merged cluster's COM) at both ends */
+    driven_state(d, &d->driven[b], t, c, R, v, w, a, wd);
+    ode_pose_for(d, b, c, R, c0, R0);
+    driven_state(d, &d->driven[b], t + h, c, R, v, w, a, wd);
+    ode_pose_for(d, b, c, R, c1, R1);
     dBodySetPosition(d->body[b], c0[0], c0[1], c0[2]);
     set_rotation(d->body[b], R0);
     occ_mat_mult(R1, R0, dR);
@@ -101,15 +107,13 @@ void sim_drive_for_step(occ_data *d, int b, double t, double h)
     dBodySetAngularVel(d->body[b], rv[0] / h, rv[1] / h, rv[2] / h);
 }
 
-/* Sets a driven body exactly on its motion at t, with its analytic rates. */
+/* Sets a driven body exactly on its motion at t, with its analytic rates (a member of a merged
+ * cluster that another member moves: its accelerations only). */
 void sim_drive_exact(occ_data *d, int b, double t)
 {
     double c[3], R[9], v[3], w[3], a[3], wd[3];
     driven_state(d, &d->driven[b], t, c, R, v, w, a, wd);
-    dBodySetPosition(d->body[b], c[0], c[1], c[2]);
-    set_rotation(d->body[b], R);
-    dBodySetLinearVel(d->body[b], v[0], v[1], v[2]);
-    dBodySetAngularVel(d->body[b], w[0], w[1], w[2]);
+    if (d->driven[b].moves_body) set_body_state(d, b, c, R, v, w);
     memcpy(d->acc + 3 * b, a, sizeof a);
     memcpy(d->angacc + 3 * b, wd, sizeof wd);
 }

@@ -17,6 +17,7 @@ void sim_create_joint(occ_data *d, int j)
     occ_mat_vec(child->link_rot0, jt->axis, axis);
     dJointID id = 0;
     if (d->welded[jt->child]) return; /* moved with the root, no constraint */
+    if (d->owner[jt->child] != jt->child) return; /* merged into its parent's ODE body */
     switch (jt->kind) {
     case OCC_JOINTKIND_FIXED:
         id = dJointCreateFixed(d->world, 0);

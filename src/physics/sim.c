@@ -20,6 +20,7 @@ occ_sim_def occ_sim_def_default(void)
     d.max_angular_speed = 1e4;
     d.implicit_stiffness = 1;
     d.explicit_damping_limit = 0.5;
+    d.merge_fixed = 1;
     return d;
 }
 
@@ -51,6 +52,10 @@ occ_data *occ_data_create(const occ_model *model, const occ_sim_def *def, char *
     if (d) d->model = model;
     if (d) {
         d->body = calloc(nb, sizeof *d->body);
+        d->owner = calloc(nb, sizeof *d->owner);
+        d->merged = calloc(nb, 1);
+        d->off_rot = calloc(9 * (size_t)nb, sizeof(double));
+        d->off_pos = calloc(3 * (size_t)nb, sizeof(double));
         d->constraint = calloc(nj, sizeof *d->constraint);
         d->damper = calloc(nj, sizeof *d->damper);
         d->driven = calloc(nb, sizeof *d->driven);
@@ -74,7 +79,7 @@ occ_data *occ_data_create(const occ_model *model, const occ_sim_def *def, char *
         d->geom = calloc(model->n_geoms ? model->n_geoms : 1, sizeof *d->geom);
         d->mesh = calloc(model->n_geoms ? model->n_geoms : 1, sizeof *d->mesh);
     }
-    if (!d || !d->body || !d->constraint || !d->damper || !d->driven || !d->welded || !d->acc || !d->angacc ||
+    if (!d || !d->body || !d->owner || !d->merged || !d->off_rot || !d->off_pos || !d->constraint || !d->damper || !d->driven || !d->welded || !d->acc || !d->angacc ||
         !d->v_prev || !d->w_prev || !d->q || !d->qd || !d->Q || !d->jc || !d->muscle || !d->via_pos || !d->via_dir ||
         !d->via_first || !d->geom || !d->mesh) {
         snprintf(err, errlen, "out of memory");
@@ -126,6 +131,10 @@ void occ_data_free(occ_data *d)
     if (d->world) dWorldDestroy(d->world);
     sim_damping_free(&d->dt);
     free(d->body);
+    free(d->owner);
+    free(d->merged);
+    free(d->off_rot);
+    free(d->off_pos);
     free(d->constraint);
     free(d->damper);
     free(d->driven);
@@ -233,7 +242,9 @@ void occ_data_peak_speeds(const occ_data *d, double *speed, int *speed_body, dou
     *speed_body = *angular_body = -1;
     for (int b = 0; b < d->model->n_bodies; b++) {
         if (!sim_is_free(d, b)) continue;
-        const dReal *v = dBodyGetLinearVel(d->body[b]), *w = dBodyGetAngularVel(d->body[b]);
+        double v[3];
+        body_com_velocity(d, b, v);
+        const dReal *w = dBodyGetAngularVel(d->body[b]);
         double sv = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), sw = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
         if (sv > *speed) *speed = sv, *speed_body = b;
         if (sw > *angular_speed) *angular_speed = sw, *angular_body = b;
@@ -250,8 +261,9 @@ static int check_divergence(occ_data *d)
 {
     for (int b = 0; b < d->model->n_bodies; b++) {
         if (!sim_is_free(d, b)) continue;
+        double v[3];
+        body_com_velocity(d, b, v); /* a merged member: its own COM's speed */
         const dReal *x = dBodyGetPosition(d->body[b]);
-        const dReal *v = dBodyGetLinearVel(d->body[b]);
         const dReal *w = dBodyGetAngularVel(d->body[b]);
         const dReal *q = dBodyGetQuaternion(d->body[b]);
         double s2 = 0, w2 = 0;
@@ -300,7 +312,7 @@ int occ_step(const occ_model *model, occ_data *d)
     double c0 = profile_clock(d);
     for (int b = 0; b < nb; b++) {
         if (d->driven[b].active) sim_drive_for_step(d, b, t, h);
-        vec_copy(d->v_prev + 3 * b, dBodyGetLinearVel(d->body[b]));
+        body_com_velocity(d, b, d->v_prev + 3 * b);
         vec_copy(d->w_prev + 3 * b, dBodyGetAngularVel(d->body[b]));
     }
     apply_loads(d, t);
@@ -333,7 +345,9 @@ int occ_step(const occ_model *model, occ_data *d)
             sim_drive_exact(d, b, d->time);
             continue;
         }
-        const dReal *v = dBodyGetLinearVel(d->body[b]), *w = dBodyGetAngularVel(d->body[b]);
+        double v[3];
+        body_com_velocity(d, b, v);
+        const dReal *w = dBodyGetAngularVel(d->body[b]);
         for (int i = 0; i < 3; i++) {
             d->acc[3 * b + i] = (v[i] - d->v_prev[3 * b + i]) / h;
             d->angacc[3 * b + i] = (w[i] - d->w_prev[3 * b + i]) / h;

@@ -15,6 +15,7 @@ typedef struct driven_body {
     double com0[3];   /* COM in the world at the initial pose */
     double rot0[9];   /* body axes in the world at the initial pose */
     int active;
+    int moves_body;   /* its ODE body follows this record (0: another member of its merged cluster's does) */
 } driven_body;
 
 /* A motion evaluated at a time (drive.c's memo). */
@@ -90,7 +91,13 @@ struct occ_data {
     const occ_model *model;
     occ_sim_def def;
     dWorldID world;
-    dBodyID *body;
+    dBodyID *body;        /* per body: its ODE body, shared by the members of a merged rigid cluster */
+    /* merged rigid clusters (bodies.c, occ_sim_def.merge_fixed): per body the cluster's top body
+     * (the body itself when it has its own ODE body), whether it shares its ODE body, and its COM
+     * frame in that ODE body's frame (axes off_rot, 9 each; origin off_pos, 3 each) */
+    int *owner;
+    unsigned char *merged;
+    double *off_rot, *off_pos;
     dJointID *constraint; /* per joint, 0 for bushings and floating joints */
     dJointID *damper;     /* per joint: AMotor of 3/6-DOF joints, 0 otherwise */
     dSpaceID space;       /* collision geometry of all bodies */
@@ -196,24 +203,111 @@ static inline void vec_copy(double *dst, const dReal *src)
     dst[2] = src[2];
 }
 
+/* Body b's COM and axes in the world (a merged member: through its offset in the ODE body). */
+static inline void body_frame(const occ_data *d, int b, double c[3], double R[9])
+{
+    const dReal *x = dBodyGetPosition(d->body[b]);
+    if (!d->merged[b]) {
+        get_rotation(d->body[b], R);
+        vec_copy(c, x);
+        return;
+    }
+    double Ro[9], r[3];
+    get_rotation(d->body[b], Ro);
+    occ_mat_mul(Ro, d->off_rot + 9 * b, R);
+    occ_mat_vec(Ro, d->off_pos + 3 * b, r);
+    for (int i = 0; i < 3; i++) c[i] = x[i] + r[i];
+}
+
+/* Velocity of body b's COM (the ODE body's point velocity there). */
+static inline void body_com_velocity(const occ_data *d, int b, double v[3])
+{
+    if (!d->merged[b]) {
+        vec_copy(v, dBodyGetLinearVel(d->body[b]));
+        return;
+    }
+    const double *p = d->off_pos + 3 * b;
+    dVector3 pv;
+    dBodyGetRelPointVel(d->body[b], p[0], p[1], p[2], pv);
+    vec_copy(v, pv);
+}
+
+/* A point given in body b's link frame, relative to its ODE body's origin in the ODE body's axes. */
+static inline void body_relative(const occ_data *d, int b, const double local[3], double rel[3])
+{
+    const double *com = d->model->bodies[b].com;
+    double l[3] = {local[0] - com[0], local[1] - com[1], local[2] - com[2]};
+    if (!d->merged[b]) {
+        rel[0] = l[0], rel[1] = l[1], rel[2] = l[2];
+        return;
+    }
+    occ_mat_vec(d->off_rot + 9 * b, l, rel);
+    for (int i = 0; i < 3; i++) rel[i] += d->off_pos[3 * b + i];
+}
+
+/* The ODE body's origin and axes that put body b's COM at c with axes R. */
+static inline void ode_pose_for(const occ_data *d, int b, const double c[3], const double R[9], double o[3],
+                                double Ro[9])
+{
+    if (!d->merged[b]) {
+        vec_copy(o, c);
+        for (int i = 0; i < 9; i++) Ro[i] = R[i];
+        return;
+    }
+    double r[3];
+    occ_mat_mult(R, d->off_rot + 9 * b, Ro);
+    occ_mat_vec(Ro, d->off_pos + 3 * b, r);
+    for (int i = 0; i < 3; i++) o[i] = c[i] - r[i];
+}
+
+/* Sets body b's ODE body so that b's COM is at c with axes R, its COM moving at v and the body
+ * turning at w (a merged cluster moves with it as one rigid body). */
+static inline void set_body_state(occ_data *d, int b, const double c[3], const double R[9], const double v[3],
+                                  const double w[3])
+{
+    double o[3], Ro[9], vo[3] = {v[0], v[1], v[2]};
+    ode_pose_for(d, b, c, R, o, Ro);
+    if (d->merged[b]) {
+        /* the origin's velocity: v - w x (c - o) */
+        double r[3], wr[3];
+        occ_mat_vec(Ro, d->off_pos + 3 * b, r);
+        occ_cross(w, r, wr);
+        for (int i = 0; i < 3; i++) vo[i] -= wr[i];
+    }
+    dBodySetPosition(d->body[b], o[0], o[1], o[2]);
+    set_rotation(d->body[b], Ro);
+    dBodySetLinearVel(d->body[b], vo[0], vo[1], vo[2]);
+    dBodySetAngularVel(d->body[b], w[0], w[1], w[2]);
+}
+
 /* World pose of a body's link frame from its ODE state. */
 static inline void link_pose(const occ_data *d, int b, double p[3], double R[9])
 {
-    double c[3];
-    get_rotation(d->body[b], R);
+    double c[3], x[3];
+    body_frame(d, b, x, R);
     occ_mat_vec(R, d->model->bodies[b].com, c);
-    const dReal *x = dBodyGetPosition(d->body[b]);
     for (int i = 0; i < 3; i++) p[i] = x[i] - c[i];
 }
 
+/* Places body b's link frame at (p, R) at rest. A merged member other than its cluster's top
+ * moves with the top, which is placed first (bodies are ordered parents first). */
 static inline void place_body(occ_data *d, int b, const double p[3], const double R[9])
 {
-    double c[3];
+    if (d->owner[b] != b) return;
+    double c[3], zero[3] = {0, 0, 0};
     occ_mat_vec(R, d->model->bodies[b].com, c);
-    dBodySetPosition(d->body[b], p[0] + c[0], p[1] + c[1], p[2] + c[2]);
-    set_rotation(d->body[b], R);
-    dBodySetLinearVel(d->body[b], 0, 0, 0);
-    dBodySetAngularVel(d->body[b], 0, 0, 0);
+    for (int i = 0; i < 3; i++) c[i] += p[i];
+    set_body_state(d, b, c, R, zero, zero);
+}
+
+/* Body b's mass and inertia about its COM in link axes as ODE holds them (symmetric from the
+ * model's upper triangle): mass, then the 3x3 matrix row-major. */
+static inline void body_mass_params(const occ_body *ob, double out[10])
+{
+    const double *I = ob->inertia;
+    double S[9] = {I[0], I[1], I[2], I[1], I[4], I[5], I[2], I[5], I[8]};
+    out[0] = ob->mass;
+    for (int i = 0; i < 9; i++) out[1 + i] = S[i];
 }
 
 #endif

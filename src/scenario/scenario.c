@@ -321,7 +321,7 @@ static int read_scenario(occ_yaml *y, occ_scenario *s)
 {
     static const char *const keys[] = {"name", "description", "model", "base", "gravity",
         "gravity_magnitude", "settle", "duration", "step", "posture", "inputs", "output",
-        "limits", "implicit_stiffness", "joint_damping", "muscles", "controllers", "seat", "contact", "belts",
+        "limits", "implicit_stiffness", "joint_damping", "merge_fixed", "muscles", "controllers", "seat", "contact", "belts",
         "initial_state", NULL};
     yaml_node_t *root = occ_yaml_root(y);
     if (!occ_yaml_check_keys(y, root, "scenario", keys)) return 0;
@@ -356,6 +356,7 @@ static int read_scenario(occ_yaml *y, occ_scenario *s)
     if ((n = occ_yaml_get(y, root, "implicit_stiffness")) && !occ_yaml_bool(y, n, &s->sim.implicit_stiffness))
         return 0;
     if ((n = occ_yaml_get(y, root, "joint_damping")) && !read_joint_damping(y, n, &s->sim)) return 0;
+    if ((n = occ_yaml_get(y, root, "merge_fixed")) && !occ_yaml_bool(y, n, &s->sim.merge_fixed)) return 0;
     if ((n = occ_yaml_get(y, root, "muscles"))) {
         const char *m = occ_yaml_str(n);
         if (m && strcmp(m, "off") == 0) s->sim.muscles_off = 1;
