@@ -522,11 +522,24 @@ static void solve(damping_tree *t)
     const double *Lp = t->Lp;
     const int *A = t->anc;
     double *x = t->x;
-    for (int k = n - 1; k >= 0; k--)
-        for (int q = t->anc_first[k]; q < t->anc_first[k + 1]; q++) x[A[q]] -= Lp[q] * x[k];
+    /* along a chain the ancestors k-1, k-2, ... are consecutive: no index loads */
+    for (int k = n - 1; k >= 0; k--) {
+        int q0 = t->anc_first[k], len = t->anc_first[k + 1] - q0;
+        double xk = x[k];
+        if (t->anc_chain[k]) {
+            for (int q = 0; q < len; q++) x[k - 1 - q] -= Lp[q0 + q] * xk;
+        } else {
+            for (int q = 0; q < len; q++) x[A[q0 + q]] -= Lp[q0 + q] * xk;
+        }
+    }
     for (int k = 0; k < n; k++) {
+        int q0 = t->anc_first[k], len = t->anc_first[k + 1] - q0;
         double sum = x[k] / t->diag[k];
-        for (int q = t->anc_first[k]; q < t->anc_first[k + 1]; q++) sum -= Lp[q] * x[A[q]];
+        if (t->anc_chain[k]) {
+            for (int q = 0; q < len; q++) sum -= Lp[q0 + q] * x[k - 1 - q];
+        } else {
+            for (int q = 0; q < len; q++) sum -= Lp[q0 + q] * x[A[q0 + q]];
+        }
         x[k] = sum;
     }
 }
