@@ -6,8 +6,11 @@
  *
  * Integration: ODE's semi-implicit Euler with joint constraints. Passive joint stiffness
  * (curves, range stiffening) is applied explicitly; viscous joint damping, plus the tangent
- * stiffness times the step, is applied implicitly through ODE motor rows, so the light
- * vertebrae with their high damping-to-inertia ratio stay stable at millisecond steps.
+ * stiffness times the step, is implicit for the joints whose explicit damping would be unstable
+ * (h c / I above explicit_damping_limit: the light vertebrae, the ankles), solved in joint space
+ * over their tree's inertia, together with the rigid-tendon muscles' velocity slopes; the other
+ * joints are damped explicitly (ode_damping_rows = 1: the former ODE motor rows instead).
+ * Bodies joined by a fixed joint, both free, share one ODE body (merge_fixed).
  *
  * Time: data time starts at -settle (see occ_data_set_time); while time < 0 every driver and
  * load holds its value at t = 0 with zero rates (the settling phase).
