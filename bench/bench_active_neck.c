@@ -7,7 +7,8 @@
  * Prints figures only (never pass/fail). Protocol: sitting gravity (0, -9.81, 0), neutral
  * posture, T1 driven by an AP (x) translation multisine, 0.2-4 Hz (SCIENCE.md 6.1), r.m.s.
  * 5 mm, period 5 s, 25 log-spaced lines, seed 1. Sections (-p, default "ac"):
- *   a  timing: for each step (-s, default 0.5 1 2 ms): REPEATS x (fresh occ_data and
+ *   a  timing: for each step (-s, default 1 2 4 ms; 4 ms is the largest converged step,
+ *      docs/performance.md): REPEATS x (fresh occ_data and
  *      controller set, 1.0 s untimed, then STEPS timed steps of occ_controller_step +
  *      occ_step, CLOCK_MONOTONIC); median us/step [min-max], real-time factor, FNV-1a
  *      checksum of every body's pose and velocity and every muscle's activation (identical
@@ -289,9 +290,9 @@ int main(int argc, char **argv)
         return 2;
     }
     if (n_step_list == 0) {
-        step_list[0] = 5e-4;
-        step_list[1] = 1e-3;
-        step_list[2] = 2e-3;
+        step_list[0] = 1e-3;
+        step_list[1] = 2e-3;
+        step_list[2] = 4e-3;
         n_step_list = 3;
     }
     occ_model *m = occ_model_load(OCC_SOURCE_DIR "/models/neck_m50.urdf", err, sizeof err);
