@@ -177,14 +177,16 @@ int sim_muscle_damping_assemble(occ_data *d, double h)
             t->diag[k] += hbJ * J[a];
             int q = t->anc_first[k], q_end = t->anc_first[k + 1];
             if (t->anc_chain[k]) {
-                /* ancestors k-1, k-2, ...: DOF j sits at q + k - 1 - j; for a row of
-                 * consecutive DOFs (nz[c] = nz[0] + c) that is q + a - 1 - c */
+                /* ancestors k-1, ..., k-len: DOF j sits at q + k - 1 - j; for a row of
+                 * consecutive DOFs (nz[c] = nz[0] + c) that is q + a - 1 - c. Earlier DOFs
+                 * of the row below k - len are in another tree: no entry */
+                int len = q_end - q;
                 double *row = t->Lp + q + k - 1;
                 if (contiguous) {
                     double *dst = t->Lp + q + a - 1;
-                    for (int c = 0; c < a; c++) dst[-c] += hbJ * J[c];
+                    for (int c = a > len ? a - len : 0; c < a; c++) dst[-c] += hbJ * J[c];
                 } else {
-                    for (int c = a - 1; c >= 0; c--) row[-nz[c]] += hbJ * J[c];
+                    for (int c = a - 1; c >= 0 && nz[c] >= k - len; c--) row[-nz[c]] += hbJ * J[c];
                 }
                 continue;
             }
