@@ -24,6 +24,11 @@ int occ_data_drive(occ_data *d, int body, const occ_motion *motion)
     if (d->welded[body])
         return sim_fail(d, "body '%s' is fixed to the root '%s': drive the root", m->bodies[body].name,
                         m->bodies[m->root].name);
+    /* one motion per merged cluster: a second member's would silently replace the first's */
+    for (int b = 0; b < m->n_bodies; b++)
+        if (b != body && d->owner[b] == d->owner[body] && d->driven[b].active && d->driven[b].moves_body)
+            return sim_fail(d, "body '%s' is fixed to the driven body '%s' (one rigid body, merge_fixed): drive one of them",
+                            m->bodies[body].name, m->bodies[b].name);
     double p[3], R[9], pivot0[3];
     link_pose(d, body, p, R);
     occ_mat_vec(R, motion->pivot, pivot0);

@@ -234,6 +234,13 @@ static void check_driven_member(const occ_model *m, int merge)
     double p0[3];
     memcpy(p0, m->bodies[B].link_pos0, sizeof p0);
     CHECK(occ_data_drive(d, B, &mo) == 0);
+    if (merge) {
+        /* a second member of the cluster cannot get a motion of its own */
+        occ_data *d2 = create(m, merge, 1);
+        CHECK(d2 && occ_data_drive(d2, B, &mo) == 0 && occ_data_drive(d2, A, &mo) != 0);
+        if (d2) CHECK(strstr(occ_data_error(d2), "fixed to the driven body 'b'") != NULL);
+        occ_data_free(d2);
+    }
     double worst_pos = 0, worst_acc = 0, worst_hinge = 0, hinge_b[3] = {0.1, 0, 0}, zero[3] = {0, 0, 0};
     for (int n = 1; n <= 150; n++) {
         CHECK(occ_step(m, d) == 0);
