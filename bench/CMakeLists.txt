@@ -28,7 +28,7 @@ target_link_libraries(bench_muscles PRIVATE occusim)
 
 # bench_rating: milliseconds per ISO/TS 18571 rating of two 3000-sample curves.
 add_executable(bench_rating bench_rating.c)
-target_include_directories(bench_rating PRIVATE ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(bench_rating PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(bench_rating PRIVATE occusim)
 
 # bench_active_neck: the active neck (72 muscles, Happee VCR + CCR): us per step, real-time factor,

@@ -59,7 +59,7 @@ static void control(const occ_model *m, occ_data *d, const pd_controller *c)
 static uint64_t checksum(const occ_model *m, const occ_data *d)
 {
     uint64_t h = bench_state_hash(1469598103934665603ull, m, d);
-    for (int i = 0; i < m->n_muscles; i++) h = fnv(h, &occ_data_muscle(d, i)->activation, sizeof(double));
+    for (int i = 0; i < m->n_muscles; i++) h = occ_fnv1a(h, &occ_data_muscle(d, i)->activation, sizeof(double));
     return h;
 }
 

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "occusim/sim.h"
+#include "util/fnv.h"
 
 /* Monotonic wall time, s. */
 static inline double now_s(void)
@@ -30,17 +31,6 @@ static inline double median(double *v, int n)
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-/* 64-bit FNV-1a, continued from h over n bytes. */
-static inline uint64_t fnv(uint64_t h, const void *p, size_t n)
-{
-    const unsigned char *b = p;
-    for (size_t i = 0; i < n; i++) {
-        h ^= b[i];
-        h *= 1099511628211ull;
-    }
-    return h;
-}
-
 /* FNV-1a over pos, rot, vel, angvel of every link origin, continued from h. */
 static inline uint64_t bench_state_hash(uint64_t h, const occ_model *m, const occ_data *d)
 {
@@ -48,10 +38,10 @@ static inline uint64_t bench_state_hash(uint64_t h, const occ_model *m, const oc
     for (int b = 0; b < m->n_bodies; b++) {
         occ_kinematics k;
         occ_data_point_kinematics(d, b, origin, &k);
-        h = fnv(h, k.pos, sizeof k.pos);
-        h = fnv(h, k.rot, sizeof k.rot);
-        h = fnv(h, k.vel, sizeof k.vel);
-        h = fnv(h, k.angvel, sizeof k.angvel);
+        h = occ_fnv1a(h, k.pos, sizeof k.pos);
+        h = occ_fnv1a(h, k.rot, sizeof k.rot);
+        h = occ_fnv1a(h, k.vel, sizeof k.vel);
+        h = occ_fnv1a(h, k.angvel, sizeof k.angvel);
     }
     return h;
 }
