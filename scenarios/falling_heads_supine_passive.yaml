@@ -19,15 +19,17 @@
 #   - the 40 deg cushion that stops the fall in the experiment cannot be emulated without
 #     contact: nothing stops the head here except the neck, so late motion (after about 150-
 #     200 ms) goes beyond what the experiment could show.
-# Settling 0.5 s on the support so that the reflex reference lengths (taken at t = 0) are
-# the settled ones.
+# Settling on the support until the head is at rest (every body below 0.2 mm/s and 0.001
+# rad/s, 1-5 s; about 2 s), as the subject's head rests on the trapdoor before the release, and so
+# that the reflex reference lengths (taken at t = 0) are the settled ones. (0.5 s, as before,
+# released a head still swinging at 0.3 rad/s supine, 0.18 rad/s prone.)
 name: falling_heads_supine_passive
 description: falling heads, supine, passive (passive reference), trapdoor emulated by a released support force
 model: ../models/neck_m50.urdf
 base: fixed
 gravity: supine
 muscles: passive
-settle: 0.5
+settle: {max: 5 s, min: 1 s, speed: 0.2 mm/s, angular_speed: 0.001 rad/s}
 duration: 0.4
 step: 1 ms
 inputs:

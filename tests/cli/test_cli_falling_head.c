@@ -261,23 +261,23 @@ static void test_supine_reflex(void)
     CHECK(run(args) == 0);
     snprintf(args, sizeof args, "falling-head %s --posture supine --json", dir);
     CHECK(run(args) == 0);
-    /* docs/results.md, Falling heads, Supine, reflex (measured 2026-12-13):
-       | reflex | 13.3 (360) | -282 (140) | 53.0 (167) | +25.0 (151) | +24.9 (152) | 20.8 (0.84) | 21.8 | */
-    check_printed(out, "peak_lin_acc", 13.3, 0.1);
-    check_printed(out, "t_peak_lin_acc_ms", 360, 1);
-    check_printed(out, "peak_rot_acc", -282, 1);
-    check_printed(out, "t_peak_rot_acc_ms", 140, 1);
-    check_printed(out, "max_fall_mm", 53.0, 0.1);
-    check_printed(out, "t_max_fall_ms", 167, 1);
-    check_printed(out, "max_rotation_deg", 25.0, 0.1);
-    check_printed(out, "t_max_rotation_ms", 151, 1);
-    check_printed(out, "first_stop_deg", 24.9, 0.1);
-    check_printed(out, "t_first_stop_ms", 152, 1);
-    check_printed(out, "S", 20.8, 0.1);
-    check_printed(out, "S_r2", 0.84, 0.01);
-    check_printed(out, "S_delta", 21.8, 0.1);
-    /* docs: "at release the head is already at +15.6 deg (extension) supine" */
-    check_printed(out, "release_angle_deg", 15.6, 0.1);
+    /* docs/results.md, Falling heads, Supine, reflex (measured 2026-12-13, settled to rest):
+       | reflex | 12.3 (162) | -263 (145) | 52.4 (171) | +24.4 (156) | +24.4 (157) | 20.2 (0.85) | 24.1 | */
+    check_printed(out, "peak_lin_acc", 12.3, 0.1);
+    check_printed(out, "t_peak_lin_acc_ms", 162, 1);
+    check_printed(out, "peak_rot_acc", -263, 1);
+    check_printed(out, "t_peak_rot_acc_ms", 145, 1);
+    check_printed(out, "max_fall_mm", 52.4, 0.1);
+    check_printed(out, "t_max_fall_ms", 171, 1);
+    check_printed(out, "max_rotation_deg", 24.4, 0.1);
+    check_printed(out, "t_max_rotation_ms", 156, 1);
+    check_printed(out, "first_stop_deg", 24.4, 0.1);
+    check_printed(out, "t_first_stop_ms", 157, 1);
+    check_printed(out, "S", 20.2, 0.1);
+    check_printed(out, "S_r2", 0.85, 0.01);
+    check_printed(out, "S_delta", 24.1, 0.1);
+    /* docs: "at release the head is already at +15.8 deg (extension) supine" */
+    check_printed(out, "release_angle_deg", 15.8, 0.1);
     /* the text form of the same */
     snprintf(args, sizeof args, "falling-head %s --posture supine", dir);
     CHECK(run(args) == 0);
