@@ -332,11 +332,7 @@ static int analyse(const rp_run *run, const fh_args *a, double *const *x, fh_rep
 
 int occ_cmd_falling_head(int argc, char **argv)
 {
-    for (int i = 0; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
+    if (occ_cli_help(argc, argv, usage_text)) return 0;
     fh_args a;
     int st = parse_args(argc, argv, &a);
     if (st) return st;

@@ -61,11 +61,7 @@ static void report(const fit_spec *s, const fit_result *r, const char *dir)
 
 int occ_cmd_fit(int argc, char **argv)
 {
-    for (int i = 0; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
+    if (occ_cli_help(argc, argv, usage_text)) return 0;
     occ_spec_args a;
     if (occ_spec_args_parse(argc, argv, "fit", usage_text, &a)) return 2;
     if (a.mpi && MPI_Init(&argc, &argv) != MPI_SUCCESS) return fputs("occusim: MPI_Init failed\n", stderr), 1;

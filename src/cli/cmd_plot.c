@@ -5,6 +5,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "cli/commands.h"
 #include "report/rp_plot.h"
 #include "report/rp_run.h"
 #include "report/rp_util.h"
@@ -153,11 +154,7 @@ static void default_output(const char *run, char *out, size_t n)
 
 int occ_cmd_plot(int argc, char **argv)
 {
-    for (int i = 0; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
+    if (occ_cli_help(argc, argv, usage_text)) return 0;
     plot_args a;
     int st = parse_args(argc, argv, &a);
     if (st) return st;

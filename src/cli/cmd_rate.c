@@ -328,11 +328,7 @@ static int rate_files(const rate_args *a, curve_file *ref, curve_file *sim)
 
 int occ_cmd_rate(int argc, char **argv)
 {
-    for (int i = 0; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
+    if (occ_cli_help(argc, argv, usage_text)) return 0;
     rate_args a;
     int st = parse_args(argc, argv, &a);
     if (st)

@@ -207,11 +207,7 @@ static int tf_spec_main(int argc, char **argv)
 
 int occ_cmd_tf(int argc, char **argv)
 {
-    for (int i = 0; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
+    if (occ_cli_help(argc, argv, usage_text)) return 0;
     for (int i = 0; i < argc; i++)
         if (argv[i][0] != '-' && (i == 0 || argv[i - 1][0] != '-' || strcmp(argv[i - 1], "--") == 0) && is_spec(argv[i]))
             return tf_spec_main(argc, argv);

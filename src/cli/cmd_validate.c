@@ -6,6 +6,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "cli/commands.h"
 #include "occusim/validate.h"
 
 int occ_cmd_validate(int argc, char **argv); /* declared in cli/commands.h once wired */
@@ -76,11 +77,7 @@ static void log_line(const char *line, void *user)
 
 int occ_cmd_validate(int argc, char **argv)
 {
-    for (int i = 0; i < argc; i++)
-        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-            fputs(usage_text, stdout);
-            return 0;
-        }
+    if (occ_cli_help(argc, argv, usage_text)) return 0;
     validate_args a;
     int st = parse_args(argc, argv, &a);
     if (st) return st;

@@ -23,4 +23,7 @@ typedef struct occ_spec_args {
 } occ_spec_args;
 int occ_spec_args_parse(int argc, char **argv, const char *cmd, const char *usage, occ_spec_args *a);
 
+/* 1 after printing usage to stdout when an argument is --help or -h, else 0. */
+int occ_cli_help(int argc, char **argv, const char *usage);
+
 #endif
