@@ -3,7 +3,8 @@
  * the event, split into the ODE step, collision detection, contact forces and passive joint laws,
  * and the step's convergence (head and pelvis vertical acceleration at 1 ms against 0.5 ms).
  *
- * usage: bench_seat [SECONDS_OF_EVENT] [ode|bullet]   (default 5 s, ode) */
+ * usage: bench_seat [SECONDS_OF_EVENT] [ode|bullet] [SCENARIO]   (default 5 s, ode, the car seat's
+ * vertical vibration; another scenario of the same outputs compares a model or rig variant) */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -12,14 +13,14 @@
 #include "occusim/occusim.h"
 #include "report/rp_run.h"
 
-static const char *scenario = OCC_SOURCE_DIR "/scenarios/car_seat_vertical_vibration.yaml";
+static const char *scenario_default = OCC_SOURCE_DIR "/scenarios/car_seat_vertical_vibration.yaml";
 
 typedef struct result {
     occ_run_stats st;
     long event_steps;
 } result;
 
-static int run_once(const char *step, const char *duration, const char *backend, const char *dir, result *out)
+static int run_once(const char *scenario, const char *step, const char *duration, const char *backend, const char *dir, result *out)
 {
     char err[4096];
     occ_override ov[] = {{"step", step},
@@ -79,11 +80,12 @@ int main(int argc, char **argv)
 {
     const char *seconds = argc > 1 ? argv[1] : "5";
     const char *backend = argc > 2 ? argv[2] : "ode";
+    const char *scenario = argc > 3 ? argv[3] : scenario_default;
     result r1, r05;
     printf("bench_seat: %s, %s s of event after settling, contact back end %s\n", scenario, seconds, backend);
-    if (run_once("1 ms", seconds, backend, "build_bench_seat_1ms", &r1)) return 1;
+    if (run_once(scenario, "1 ms", seconds, backend, "build_bench_seat_1ms", &r1)) return 1;
     print_split("step 1 ms", &r1, 1e-3);
-    if (run_once("0.5 ms", seconds, backend, "build_bench_seat_05ms", &r05)) return 1;
+    if (run_once(scenario, "0.5 ms", seconds, backend, "build_bench_seat_05ms", &r05)) return 1;
     print_split("step 0.5 ms", &r05, 0.5e-3);
     printf("settling: %ld steps at 1 ms, %ld at 0.5 ms\n", r1.st.settle_steps, r05.st.settle_steps);
     printf("convergence (RMS difference / RMS, 1 ms vs 0.5 ms): head_cg.acc.y %.3f %%, pelvis.acc.y %.3f %%\n",

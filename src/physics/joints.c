@@ -55,20 +55,29 @@ void sim_create_joint(occ_data *d, int j)
         break;
     }
     d->constraint[j] = id;
-    /* rotational damping of 3/6-DOF joints: an AMotor on the joint-frame axes, fixed to the parent */
-    if ((jt->kind == OCC_JOINTKIND_SPHERICAL || jt->kind == OCC_JOINTKIND_BUSHING) && jt->n_laws > 0) {
-        dJointID a = dJointCreateAMotor(d->world, 0);
-        dJointAttach(a, p, c);
-        dJointSetAMotorMode(a, dAMotorUser);
-        dJointSetAMotorNumAxes(a, 3);
-        const double *R = child->link_rot0;
-        for (int k = 0; k < 3; k++) {
-            dJointSetAMotorAxis(a, k, 1, R[k], R[3 + k], R[6 + k]);
-            dJointSetAMotorParam(a, dParamVel + dParamGroup * k, 0);
-            dJointSetAMotorParam(a, dParamFMax + dParamGroup * k, 0);
-        }
-        d->damper[j] = a;
+}
+
+/* The rotational damping rows of a 3/6-DOF joint: an AMotor on the joint-frame axes, fixed to
+ * the parent, created the first time ODE is asked for one. A joint ODE does not damp has none:
+ * even with no rows an attached AMotor would bind its bodies into one island, and a bushing
+ * would no longer split ODE's dense solve. */
+static dJointID joint_damper(occ_data *d, int j)
+{
+    if (d->damper[j]) return d->damper[j];
+    const occ_joint *jt = &d->model->joints[j];
+    if (d->welded[jt->child] || d->owner[jt->child] != jt->child) return 0; /* no joint in ODE */
+    dJointID a = dJointCreateAMotor(d->world, 0);
+    dJointAttach(a, d->body[jt->parent], d->body[jt->child]);
+    dJointSetAMotorMode(a, dAMotorUser);
+    dJointSetAMotorNumAxes(a, 3);
+    const double *R = d->model->bodies[jt->child].link_rot0;
+    for (int k = 0; k < 3; k++) {
+        dJointSetAMotorAxis(a, k, 1, R[k], R[3 + k], R[6 + k]);
+        dJointSetAMotorParam(a, dParamVel + dParamGroup * k, 0);
+        dJointSetAMotorParam(a, dParamFMax + dParamGroup * k, 0);
     }
+    d->damper[j] = a;
+    return a;
 }
 
 const double *occ_data_joint_q(const occ_data *d, int j) { return d->q + 6 * j; }
@@ -207,12 +216,17 @@ static void set_damping(occ_data *d, int j, int k, double c)
     const occ_joint *jt = &d->model->joints[j];
     if (c == d->jc[j].c_set[k]) return;
     d->jc[j].c_set[k] = c;
-    dJointID id = jt->n_dof == 1 ? d->constraint[j] : d->damper[j];
     double fmax = c > 0 ? dInfinity : 0;
     if (jt->n_dof != 1) {
+        if (!d->damper[j] && c == 0) return; /* no rows asked, none made */
+        dJointID id = joint_damper(d, j);
+        if (!id) return;
         dJointSetAMotorParam(id, dParamFMax + dParamGroup * k, fmax);
         if (c > 0) dJointSetAMotorParam(id, dParamCFM + dParamGroup * k, 1 / c);
-    } else if (jt->kind == OCC_JOINTKIND_PRISMATIC) {
+        return;
+    }
+    dJointID id = d->constraint[j];
+    if (jt->kind == OCC_JOINTKIND_PRISMATIC) {
         dJointSetSliderParam(id, dParamVel, 0);
         dJointSetSliderParam(id, dParamFMax, fmax);
         if (c > 0) dJointSetSliderParam(id, dParamCFM, 1 / c);
