@@ -13,7 +13,7 @@ Inputs (all inside the project; data/README.md gives their provenance):
 
 The model (docs/models.md, section 2): pelvis (de Leva's lower trunk, LPT) -> L4-L5 ball joint
 (Christophy L4/L5 centre) -> trunk (UPT + MPT) -> fixed T1 -> the unchanged neck chain C7..C1 and
-head with its 72 muscles; shoulders (ball), elbows (hinge, forearm with hand), hips (ball), knees
+head with its 72 muscles; shoulders (ball rotations on a translational shoulder-girdle bushing), elbows (hinge, forearm with hand), hips (ball), knees
 and ankles (hinges). Passive laws: Anderson & Pandy 1999 exponential limit moments (hip, knee,
 ankle, lumbar) as occ:curve, analogues for shoulder and elbow (assumption), damping 0.1 N m s/rad.
 Contact surfaces on buttocks, thighs, shanks, back, shoulders, head and feet. Named points.
@@ -115,7 +115,15 @@ ANDERSON = {
 
 NECK_LINKS = ["T1", "C7", "C6", "C5", "C4", "C3", "C2", "C1", "head"]
 NECK_JOINTS = ["C7-T1", "C6-C7", "C5-C6", "C4-C5", "C3-C4", "C2-C3", "C1-C2", "C0-C1"]
-N_DOF = 45   # L4-L5 3 + neck 24 + shoulders 6 + elbows 2 + hips 6 + knees 2 + ankles 2
+N_DOF = 51   # L4-L5 3 + neck 24 + shoulders 12 + elbows 2 + hips 6 + knees 2 + ankles 2
+
+# Shoulder girdle (assumption, docs/models.md 2.5): the clavicle and scapula are not links, so the
+# shoulder joint centre is carried on the thorax by a translational spring-damper, the same along
+# the three axes. Stiffness: the order of magnitude of Compigne et al. 2004 (Stapp Car Crash J 48,
+# lateral PMHS shoulder impacts, 23.4 kg at 1.5 m/s, about 30 mm peak deflection). Damping: about
+# 0.3 of critical for the male upper arm + forearm (3.6 kg) on it.
+SHOULDER_GIRDLE_STIFFNESS = 5.0e4   # N/m
+SHOULDER_GIRDLE_DAMPING = 250.0     # N s/m
 
 
 class ValidationError(Exception):
@@ -678,7 +686,7 @@ def build_occupant(name, sex, M, H, dl, geo, nk):
         sjc, hjc = limbs[side]["sjc"], limbs[side]["hjc"]
         joints += [
             {"name": "shoulder_" + side, "parent": "trunk", "child": "upper_arm_" + side,
-             "origin": sub(sjc, l45), "type": "spherical", "laws": laws_for("shoulder", side)},
+             "origin": sub(sjc, l45), "type": "bushing", "laws": laws_for("shoulder", side)},
             {"name": "elbow_" + side, "parent": "upper_arm_" + side, "child": "forearm_" + side,
              "origin": [0.0, -L_ua, 0.0], "type": "revolute", "axis": EZ, "laws": laws_for("elbow", side)},
             {"name": "hip_" + side, "parent": "pelvis", "child": "thigh_" + side, "origin": hjc,
@@ -858,7 +866,7 @@ def joint_text(j):
     o = []
     if j["type"] == "fixed":
         o.append('  <joint name="%s" type="fixed">' % j["name"])
-    elif j["type"] == "spherical":
+    elif j["type"] in ("spherical", "bushing"):
         o.append('  <joint name="%s" type="floating">' % j["name"])
     else:
         o.append('  <joint name="%s" type="revolute">' % j["name"])
@@ -869,6 +877,13 @@ def joint_text(j):
         o.append('    <occ:spherical order="zxy"/>')
         for ax in ("x", "y", "z"):
             o += law_text(j["laws"][ax], ax, "    ")
+    elif j["type"] == "bushing":
+        o.append('    <occ:bushing/>')
+        for ax in ("x", "y", "z"):
+            o += law_text(j["laws"][ax], ax, "    ")
+        for ax in ("tx", "ty", "tz"):
+            o.append('    <occ:passive axis="%s" stiffness="%s" damping="%s"/>' % (
+                ax, fmt(SHOULDER_GIRDLE_STIFFNESS), fmt(SHOULDER_GIRDLE_DAMPING)))
     elif j["type"] == "revolute":
         o.append('    <axis xyz="%s"/>' % vec(j["axis"]))
         o.append('    <limit lower="%s" upper="%s" effort="%s" velocity="%s"/>' % (
@@ -923,7 +938,10 @@ def urdf_text(occ, nk, data_dir):
     o.append("  the floor is %s m below it when standing. Each link frame's origin is at its" % fmt(occ["midh_h"]))
     o.append("  proximal joint centre (trunk: L4/L5; neck links as in neck_m50.urdf).")
     o.append("  Joints: ball joints (zxy: z flexion-extension, x ab/adduction or lateral bending, y axial")
-    o.append("  rotation), hinge elbows (+ flexion), knees (+ flexion), ankles (+ dorsiflexion); the")
+    o.append("  rotation), shoulders the same rotations on a bushing whose translations (the shoulder")
+    o.append("  girdle, an assumption) are springs of %s N/m and %s N s/m, hinge elbows (+ flexion)," % (
+        fmt(SHOULDER_GIRDLE_STIFFNESS), fmt(SHOULDER_GIRDLE_DAMPING)))
+    o.append("  knees (+ flexion), ankles (+ dorsiflexion); the")
     o.append("  left-side x and y laws are mirror images of the right. Passive laws: occ:curve sampled")
     o.append("  from Anderson & Pandy 1999 exponential limit moments (shoulder, elbow: analogues, an")
     o.append("  assumption) up to %s N m, damping %s N m s/rad. docs/models.md section 2 gives every" % (fmt(MOMENT_CAP), fmt(PASSIVE_DAMPING)))
@@ -1134,9 +1152,12 @@ def validate(text, occ, nk):
         parent_of[c] = p
         t = el.get("type")
         if t == "floating":
-            if el.find(occ_ns + "spherical") is None:
-                fail("joint %s: floating without occ:spherical" % n)
-            dof += 3
+            if el.find(occ_ns + "spherical") is not None:
+                dof += 3
+            elif el.find(occ_ns + "bushing") is not None and n.startswith("shoulder_"):
+                dof += 6
+            else:
+                fail("joint %s: floating without occ:spherical (or occ:bushing at a shoulder)" % n)
         elif t == "revolute":
             lim = el.find("limit")
             lo, hi = float(lim.get("lower")), float(lim.get("upper"))

@@ -70,8 +70,10 @@ double occ_data_time(const occ_data *data);
 void occ_data_set_time(occ_data *data, double t);
 
 /* Initial joint coordinates (rad or m, in the joint's coordinate order: rx ry rz [tx ty tz]
- * for 3/6-DOF joints, the single coordinate for 1-DOF joints). Call before the first step;
- * bodies are re-placed from the root by forward kinematics, with zero velocities. */
+ * for 3/6-DOF joints, the single coordinate for 1-DOF joints); n is the joint's DOF count, or 3
+ * for a 6-DOF joint, whose translations are then 0. Call before the first step; bodies are
+ * re-placed from the root by forward kinematics, with zero velocities. Returns non-zero (see
+ * occ_data_error) for a wrong n, a non-finite value or one outside the joint's limits. */
 int occ_data_set_joint_position(occ_data *data, int joint, const double *q, int n);
 
 /* Prescribed 6-DOF motion of a body: the pivot point (in the link frame) moves by

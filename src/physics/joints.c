@@ -138,8 +138,11 @@ int occ_data_set_joint_position(occ_data *d, int joint, const double *q, int n)
     if (joint < 0 || joint >= m->n_joints)
         return sim_fail(d, "joint index %d out of range", joint);
     const occ_joint *jt = &m->joints[joint];
-    if (n != jt->n_dof) {
-        return sim_fail(d, "joint '%s' has %d coordinates, %d given", jt->name, jt->n_dof, n);
+    /* a 6-DOF joint given its 3 rotations keeps its translations at 0 (a bushing at rest) */
+    int rotations_only = jt->n_dof == 6 && n == 3;
+    if (n != jt->n_dof && !rotations_only) {
+        return sim_fail(d, "joint '%s' has %d coordinates, %d given%s", jt->name, jt->n_dof, n,
+                        jt->n_dof == 6 ? " (3 rotations, or all 6)" : "");
     }
     for (int i = 0; i < n; i++) {
         if (!isfinite(q[i])) {
@@ -150,6 +153,7 @@ int occ_data_set_joint_position(occ_data *d, int joint, const double *q, int n)
                         q[i], jt->lower, jt->upper);
         d->q[6 * joint + i] = q[i];
     }
+    for (int i = n; rotations_only && i < 6; i++) d->q[6 * joint + i] = 0;
     sim_apply_posture(d);
     return sim_update_joints(d) || sim_start_muscles(d) || sim_damping_refresh(d);
 }

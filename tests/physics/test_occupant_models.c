@@ -1,6 +1,6 @@
 /* test_occupant_models.c - the full-body occupant models (models/occupant_m50.urdf,
  * occupant_f50.urdf; docs/models.md section 2):
- *   - both load, with the reference body mass (73.0 / 61.9 kg within 1e-6 kg) and 45 DOF;
+ *   - both load, with the reference body mass (73.0 / 61.9 kg within 1e-6 kg) and 51 DOF;
  *   - `occusim check` accepts them and `occusim info` prints the total mass line;
  *   - every limb segment's mass, COM and principal inertia equal de Leva's Table 4, read here
  *     from data/segment_inertia/deleva1996_table4.csv (the axis mapping of docs/models.md 2.3);
@@ -198,7 +198,10 @@ static void check_postures(const occ_model *m, const char *model_file)
             int j = occ_model_joint(m, s->posture[i].joint);
             if (j < 0) fprintf(stderr, "%s: joint %s not in %s\n", postures[p], s->posture[i].joint, model_file);
             CHECK(j >= 0);
-            if (j >= 0) CHECK(s->posture[i].n == m->joints[j].n_dof);
+            if (j < 0) continue;
+            /* the shoulders' bushings are posed by their 3 rotations (translations at rest) */
+            int n_dof = m->joints[j].n_dof, n = s->posture[i].n;
+            CHECK(n == n_dof || (n_dof == 6 && n == 3));
         }
         char err[2048];
         int rc = occ_run_check(s, m, err, sizeof err);
@@ -259,7 +262,7 @@ int main(void)
         CHECK(m != NULL);
         if (!m) continue;
         CHECK_NEAR(m->total_mass, sj->mass, 1e-6);
-        CHECK(m->n_dof == 45);
+        CHECK(m->n_dof == 51);
         CHECK(m->n_bodies == 21);
         CHECK(m->n_joints == 20);
         CHECK(m->n_muscles == 72);
@@ -276,7 +279,7 @@ int main(void)
         const char *tm = strstr(out, "\ntotal mass ");
         CHECK(tm != NULL);
         if (tm) CHECK_NEAR(atof(tm + strlen("\ntotal mass ")), sj->mass, 5e-5);
-        CHECK_CONTAINS(out, "degrees of freedom 45");
+        CHECK_CONTAINS(out, "degrees of freedom 51");
 
         /* limb segments against the table */
         dl_row ua = row("Upper arm", "SJC", "EJC", sj->sex), th = row("Thigh", "HJC", "KJC", sj->sex),
