@@ -241,19 +241,21 @@ static void set_damping(occ_data *d, int j, int k, double c)
     }
 }
 
-/* Routes a joint axis's damping and returns the part to apply explicitly: to the joint-space
- * solve for stiff joints, explicit for the other joints of free bodies, otherwise (the
- * ode_damping_rows option, a joint onto a kinematic body) to ODE's rows. */
-static double give_damping(occ_data *d, int j, int k, double c)
+/* Routes a joint axis's damping c and its implicit-stiffness term c_stiff (h times the tangent
+ * stiffness) and returns the part to apply explicitly: both to the joint-space solve for stiff
+ * joints, c alone explicitly for the other joints of free bodies (applied explicitly, h k would
+ * only dissipate and lower the spring's stability limit h^2 k / I from 4 to 4/3), otherwise (the
+ * ode_damping_rows option, a joint onto a kinematic body) both to ODE's rows. */
+static double give_damping(occ_data *d, int j, int k, double c, double c_stiff)
 {
     double explicit_c = 0;
     if (!d->def.ode_damping_rows) {
         int first = d->dt.joint_dof[j];
-        if (first >= 0) d->dt.D[first + k] = c;
+        if (first >= 0) d->dt.D[first + k] = c + c_stiff;
         if (d->dt.joint_explicit[j]) explicit_c = c;
-        if (first >= 0 || d->dt.joint_explicit[j]) c = 0;
+        if (first >= 0 || d->dt.joint_explicit[j]) { set_damping(d, j, k, 0); return explicit_c; }
     }
-    set_damping(d, j, k, c);
+    set_damping(d, j, k, c + c_stiff);
     return explicit_c;
 }
 
@@ -265,18 +267,19 @@ int sim_apply_passive(occ_data *d, int j, double h)
     if (jt->n_laws == 0 || jt->kind == OCC_JOINTKIND_FIXED) return 1;
     const double *q = d->q + 6 * j, *qd = d->qd + 6 * j, *RJ = d->jc[j].RJ, *E = d->jc[j].E;
     const double *Qel = d->jc[j].Qel;
-    double c_impl[6] = {0};
+    double c_law[6] = {0}, c_stiff[6] = {0};
     for (int l = 0; l < jt->n_laws; l++) {
         const occ_passive_law *law = &jt->laws[l];
-        c_impl[law->dof] = law->damping + d->extra_damping +
-                           (d->def.implicit_stiffness ? h * d->jc[j].k_tan[law->dof] : 0);
+        c_law[law->dof] = law->damping + d->extra_damping;
+        c_stiff[law->dof] = d->def.implicit_stiffness ? h * d->jc[j].k_tan[law->dof] : 0;
     }
     dBodyID p = d->body[jt->parent], c = d->body[jt->child];
     if (jt->n_dof == 1) {
         dJointID id = d->constraint[j];
         /* at a stop ODE would apply a powered motor's full force explicitly: switch it off there */
         int at_stop = jt->has_limit && (q[0] >= jt->upper || q[0] <= jt->lower);
-        double Q = Qel[0] - give_damping(d, j, 0, at_stop ? 0 : c_impl[0]) * qd[0];
+        double c_given = at_stop ? give_damping(d, j, 0, 0, 0) : give_damping(d, j, 0, c_law[0], c_stiff[0]);
+        double Q = Qel[0] - c_given * qd[0];
         if (jt->kind == OCC_JOINTKIND_PRISMATIC)
             dJointAddSliderForce(id, -Q); /* ODE pushes the parent along +axis */
         else
@@ -288,7 +291,7 @@ int sim_apply_passive(occ_data *d, int j, double h)
     transpose3(E, Et);
     if (!occ_solve3(Et, Qel, tau)) return 0;
     /* damping on the relative angular velocity about the joint-frame axes */
-    for (int k = 0; k < 3; k++) tau[k] -= give_damping(d, j, k, c_impl[k]) * d->jc[j].w_rel[k];
+    for (int k = 0; k < 3; k++) tau[k] -= give_damping(d, j, k, c_law[k], c_stiff[k]) * d->jc[j].w_rel[k];
     occ_mat_vec(RJ, tau, tw);
     dBodyAddTorque(c, tw[0], tw[1], tw[2]);
     dBodyAddTorque(p, -tw[0], -tw[1], -tw[2]);

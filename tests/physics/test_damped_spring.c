@@ -26,7 +26,7 @@ static const char *disc_urdf(const char *type, const char *ext, const char *axis
 }
 
 /* Largest deviation from the closed form over 3 s, as a fraction of theta0. */
-static double max_error(const char *name, const char *urdf, int dof, double h, int implicit)
+static double max_error(const char *name, const char *urdf, int dof, double h, int implicit, double explicit_limit)
 {
     char err[1024];
     occ_model *m = occ_model_load(fixture_write(name, urdf), err, sizeof err);
@@ -38,6 +38,7 @@ static double max_error(const char *name, const char *urdf, int dof, double h, i
     def.step = h;
     def.gravity[1] = 0;
     def.implicit_stiffness = implicit;
+    def.explicit_damping_limit = explicit_limit; /* 0: every damped joint in the joint-space solve */
     occ_data *d = occ_data_create(m, &def, err, sizeof err);
     const double th0 = 0.1, w = 10, zeta = 0.05, wd = w * sqrt(1 - zeta * zeta);
     double q[3] = {0, 0, 0};
@@ -60,17 +61,26 @@ int main(void)
 {
     /* semi-implicit Euler at w h = 0.001: the phase error after 5 periods is ~ w^2 h t / 2,
      * about 0.15 % of theta0; 1 % leaves margin for the constraint stabilisation */
-    double e_rev = max_error("rev.urdf", disc_urdf("continuous", "", ""), 0, 1e-4, 0);
-    double e_sph = max_error("sph.urdf", disc_urdf("floating", "<occ:spherical/>", "axis='z'"), 2, 1e-4, 0);
+    double lim = occ_sim_def_default().explicit_damping_limit; /* h c / I = 1e-7 here: explicit */
+    double e_rev = max_error("rev.urdf", disc_urdf("continuous", "", ""), 0, 1e-4, 0, lim);
+    double e_sph = max_error("sph.urdf", disc_urdf("floating", "<occ:spherical/>", "axis='z'"), 2, 1e-4, 0, lim);
     CHECK(e_rev < 0.01);
     CHECK(e_sph < 0.01);
-    /* with the implicit tangent-stiffness term the extra damping is k h: the error is
-     * first order in h, so it must shrink at least by a factor 1.6 when h is halved */
-    double e1 = max_error("imp1.urdf", disc_urdf("continuous", "", ""), 0, 1e-3, 1);
-    double e2 = max_error("imp2.urdf", disc_urdf("continuous", "", ""), 0, 5e-4, 1);
+    /* in the joint-space solve the implicit tangent-stiffness term adds the damping k h: the
+     * error is first order in h, so it must shrink at least by a factor 1.6 when h is halved */
+    double e1 = max_error("imp1.urdf", disc_urdf("continuous", "", ""), 0, 1e-3, 1, 0);
+    double e2 = max_error("imp2.urdf", disc_urdf("continuous", "", ""), 0, 5e-4, 1, 0);
     CHECK(e2 < e1 / 1.6);
     CHECK(e1 < 0.05);
-    printf("max error / theta0: revolute %.2e, spherical %.2e; implicit h=1ms %.2e, h=0.5ms %.2e\n",
-           e_rev, e_sph, e1, e2);
+    /* a joint damped explicitly does not get k h (it would only dissipate): the same run with
+     * and without implicit_stiffness, second order (semi-implicit Euler's phase error ~ w^2 h t / 2
+     * = 1.5 % of theta0 at 1 ms over 3 s), well below the implicit run's first-order error */
+    double x_on = max_error("exp1.urdf", disc_urdf("continuous", "", ""), 0, 1e-3, 1, lim);
+    double x_off = max_error("exp0.urdf", disc_urdf("continuous", "", ""), 0, 1e-3, 0, lim);
+    CHECK(x_on == x_off);
+    CHECK(x_on < e1 / 2);
+    printf("max error / theta0: revolute %.2e, spherical %.2e; joint-space k h at 1 ms %.2e, 0.5 ms %.2e; "
+           "explicit at 1 ms %.2e (without implicit_stiffness %.2e)\n",
+           e_rev, e_sph, e1, e2, x_on, x_off);
     return check_report("test_damped_spring");
 }
