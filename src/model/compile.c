@@ -112,8 +112,13 @@ double occ_passive_moment(const occ_passive_law *law, double q, double qd, doubl
             M = y[n - 1] + m[n - 1] * (u - x[n - 1]);
             k = m[n - 1];
         } else {
-            int i = 0;
-            while (u > x[i + 1]) i++;
+            /* the interval x[i] < u <= x[i + 1], by bisection (up to 70 points a curve) */
+            int i = 0, hi = n - 1;
+            while (hi - i > 1) {
+                int mid = (i + hi) / 2;
+                if (u > x[mid]) i = mid;
+                else hi = mid;
+            }
             double h = x[i + 1] - x[i], s = (u - x[i]) / h;
             double h00 = (1 + 2 * s) * (1 - s) * (1 - s), h10 = s * (1 - s) * (1 - s);
             double h01 = s * s * (3 - 2 * s), h11 = s * s * (s - 1);
