@@ -310,8 +310,10 @@ int occ_step(const occ_model *model, occ_data *d)
         return sim_fail(d, "t = %.6f s: %s", t, trap.message);
     }
     double c0 = profile_clock(d);
+    /* the forces of the step see every body's state at t, a driven body's exact motion too (its
+     * mean velocity over the step, which ODE needs, is set after them) */
     for (int b = 0; b < nb; b++) {
-        if (d->driven[b].active) sim_drive_for_step(d, b, t, h);
+        if (d->driven[b].active && d->n_steps == 0) sim_drive_exact(d, b, t); /* after a (re)start */
         body_com_velocity(d, b, d->v_prev + 3 * b);
         vec_copy(d->w_prev + 3 * b, dBodyGetAngularVel(d->body[b]));
     }
@@ -327,6 +329,9 @@ int occ_step(const occ_model *model, occ_data *d)
     double c1b = profile_clock(d);
     if (!d->def.muscles_off) sim_apply_muscles(d);
     for (int i = 0; i < d->n_producers; i++) d->producers[i].fn(model, d, d->producers[i].user);
+    double c1c = profile_clock(d);
+    for (int b = 0; b < nb; b++)
+        if (d->driven[b].active) sim_drive_for_step(d, b, t, h);
     double c2 = profile_clock(d);
     if (!d->def.ode_damping_rows && sim_damping_apply(d, h)) {
         occ_ode_disarm(&trap);
@@ -355,9 +360,9 @@ int occ_step(const occ_model *model, occ_data *d)
     }
     int status = check_divergence(d) || sim_update_joints(d) || (!d->def.muscles_off && sim_advance_muscles(d, h));
     if (d->def.profile) {
-        d->profile.drivers += c1 - c0;
+        d->profile.drivers += (c1 - c0) + (c2 - c1c);
         d->profile.passive += c1b - c1;
-        d->profile.producers += c2 - c1b;
+        d->profile.producers += c1c - c1b;
         d->profile.damping += (c2b - c2) + (c3b - c3);
         d->profile.ode += c3 - c2b;
         d->profile.outputs += profile_clock(d) - c3b;
