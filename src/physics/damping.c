@@ -137,16 +137,18 @@ static int joint_is_stiff(const occ_data *d, int j)
     link_pose(d, jt->child, pc, Rc);
     for (int l = 0; l < jt->n_laws; l++) {
         const occ_passive_law *law = &jt->laws[l];
-        if (jt->n_dof == 6 && law->dof >= 3) continue; /* bushing translations stay explicit */
-        double c = law->damping + d->extra_damping + (d->def.implicit_stiffness ? h * law_max_stiffness(law) : 0);
+        /* bushing translations: their own damping (no settling damping), against the masses */
+        int translation = jt->kind == OCC_JOINTKIND_PRISMATIC || law->dof >= 3;
+        double c = law->damping + (translation ? 0 : d->extra_damping) +
+                   (d->def.implicit_stiffness ? h * law_max_stiffness(law) : 0);
         double a[3], inv = 0;
         if (jt->n_dof == 1) occ_mat_vec(RJ, jt->axis, a);
-        else for (int i = 0; i < 3; i++) a[i] = RJ[3 * i + law->dof];
+        else for (int i = 0; i < 3; i++) a[i] = RJ[3 * i + law->dof % 3];
         int ends[2] = {jt->child, jt->parent};
         for (int e = 0; e < 2; e++) {
             if (!sim_is_free(d, ends[e])) continue;
             double mass = d->dt.body_inertia[10 * ends[e]];
-            inv += jt->kind == OCC_JOINTKIND_PRISMATIC ? 1 / mass : 1 / inertia_about(d, ends[e], pc, a);
+            inv += translation ? 1 / mass : 1 / inertia_about(d, ends[e], pc, a);
         }
         if (!(h * c * inv <= d->def.explicit_damping_limit)) return 1;
     }

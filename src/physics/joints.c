@@ -270,7 +270,7 @@ int sim_apply_passive(occ_data *d, int j, double h)
     double c_law[6] = {0}, c_stiff[6] = {0};
     for (int l = 0; l < jt->n_laws; l++) {
         const occ_passive_law *law = &jt->laws[l];
-        c_law[law->dof] = law->damping + d->extra_damping;
+        c_law[law->dof] = law->damping + (law->dof < 3 ? d->extra_damping : 0);
         c_stiff[law->dof] = d->def.implicit_stiffness ? h * d->jc[j].k_tan[law->dof] : 0;
     }
     dBodyID p = d->body[jt->parent], c = d->body[jt->child];
@@ -296,11 +296,17 @@ int sim_apply_passive(occ_data *d, int j, double h)
     dBodyAddTorque(c, tw[0], tw[1], tw[2]);
     dBodyAddTorque(p, -tw[0], -tw[1], -tw[2]);
     if (jt->n_dof == 6) {
-        /* bushing translations: explicit spring and damper at the child origin */
+        /* bushing translations: the explicit spring at the child origin, the damper explicit
+         * too, or (a stiff bushing) with k h in the joint-space solve; never ODE rows */
         double F[3], Fw[3], pc[3], Rc[9];
+        int first = d->def.ode_damping_rows ? -1 : d->dt.joint_dof[j];
         for (int k = 0; k < 3; k++) F[k] = Qel[3 + k];
-        for (int l = 0; l < jt->n_laws; l++)
-            if (jt->laws[l].dof >= 3) F[jt->laws[l].dof - 3] -= jt->laws[l].damping * qd[jt->laws[l].dof];
+        for (int l = 0; l < jt->n_laws; l++) {
+            int a = jt->laws[l].dof;
+            if (a < 3) continue;
+            if (first >= 0) d->dt.D[first + a] = c_law[a] + c_stiff[a];
+            else F[a - 3] -= jt->laws[l].damping * qd[a];
+        }
         occ_mat_vec(RJ, F, Fw);
         link_pose(d, jt->child, pc, Rc);
         dBodyAddForceAtPos(c, Fw[0], Fw[1], Fw[2], pc[0], pc[1], pc[2]);
