@@ -48,6 +48,9 @@ typedef struct occ_passive_law {
     int n_points;        /* curve points (deflection ascending), 0 for linear */
     const double *x, *y; /* deflection, moment */
     const double *slope; /* Fritsch-Carlson tangents at the points */
+    double max_stiffness; /* largest |tangent stiffness| over the curve (sampled 16 times an
+                             interval; the linear stiffness without a curve), INFINITY with range
+                             stiffening: what the implicit-stiffness term can reach */
 } occ_passive_law;
 
 typedef struct occ_body {

@@ -150,6 +150,24 @@ static int law_dof(int axis)
 }
 
 /* Copies passive laws and their curves into model storage. Returns 0 on allocation failure. */
+/* Largest tangent stiffness of a law over its curve (sampled finely), infinite when a
+ * range stiffening makes it unbounded. */
+static double law_max_stiffness(const occ_passive_law *law)
+{
+    if (law->has_range && law->stiffening > 0) return INFINITY;
+    if (law->n_points == 0) return fabs(law->stiffness);
+    double kmax = 0, k;
+    for (int i = 0; i + 1 < law->n_points; i++)
+        for (int s = 0; s <= 16; s++) {
+            double u = law->x[i] + (law->x[i + 1] - law->x[i]) * s / 16.0;
+            occ_passive_moment(law, law->neutral + u, 0, &k);
+            kmax = fmax(kmax, fabs(k));
+            occ_passive_moment(law, law->neutral - u, 0, &k);
+            kmax = fmax(kmax, fabs(k));
+        }
+    return kmax;
+}
+
 static int compile_laws(const occ_model_desc *d, model_storage *s)
 {
     int n_laws = 0, n_values = 0;
@@ -190,6 +208,7 @@ static int compile_laws(const occ_model_desc *d, model_storage *s)
                 law->y = y;
                 law->slope = m;
             }
+            law->max_stiffness = law_max_stiffness(law);
         }
     }
     return 1;

@@ -79,24 +79,6 @@ void sim_damping_free(damping_tree *t)
 /* DOFs of joint j: its coordinates as tree mobilities (a 6-DOF joint: 3 rotations, 3 translations). */
 static int joint_mobilities(const occ_joint *jt) { return jt->kind == OCC_JOINTKIND_FIXED ? 0 : jt->n_dof; }
 
-/* Largest tangent stiffness of a law over its curve (sampled finely), infinite when a
- * range stiffening makes it unbounded. */
-static double law_max_stiffness(const occ_passive_law *law)
-{
-    if (law->has_range && law->stiffening > 0) return INFINITY;
-    if (law->n_points == 0) return fabs(law->stiffness);
-    double kmax = 0, k;
-    for (int i = 0; i + 1 < law->n_points; i++)
-        for (int s = 0; s <= 16; s++) {
-            double u = law->x[i] + (law->x[i + 1] - law->x[i]) * s / 16.0;
-            occ_passive_moment(law, law->neutral + u, 0, &k);
-            kmax = fmax(kmax, fabs(k));
-            occ_passive_moment(law, law->neutral - u, 0, &k);
-            kmax = fmax(kmax, fabs(k));
-        }
-    return kmax;
-}
-
 /* Mass, first moment and inertia tensor about O (13 numbers) of body b with COM c and axes R. */
 static void body_inertia_about(const damping_tree *t, int b, const double c[3], const double R[9],
                                const double O[3], double ci[13], double Iw[9])
@@ -140,7 +122,7 @@ static int joint_is_stiff(const occ_data *d, int j)
         /* bushing translations: their own damping (no settling damping), against the masses */
         int translation = jt->kind == OCC_JOINTKIND_PRISMATIC || law->dof >= 3;
         double c = law->damping + (translation ? 0 : d->extra_damping) +
-                   (d->def.implicit_stiffness ? h * law_max_stiffness(law) : 0);
+                   (d->def.implicit_stiffness ? h * law->max_stiffness : 0);
         double a[3], inv = 0;
         if (jt->n_dof == 1) occ_mat_vec(RJ, jt->axis, a);
         else for (int i = 0; i < 3; i++) a[i] = RJ[3 * i + law->dof % 3];
