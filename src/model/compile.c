@@ -149,7 +149,6 @@ static int law_dof(int axis)
     return axis == OCC_AXIS_SINGLE ? 0 : axis;
 }
 
-/* Copies passive laws and their curves into model storage. Returns 0 on allocation failure. */
 /* Largest tangent stiffness of a law over its curve (sampled finely), infinite when a
  * range stiffening makes it unbounded. */
 static double law_max_stiffness(const occ_passive_law *law)
@@ -168,6 +167,7 @@ static double law_max_stiffness(const occ_passive_law *law)
     return kmax;
 }
 
+/* Copies passive laws and their curves into model storage. Returns 0 on allocation failure. */
 static int compile_laws(const occ_model_desc *d, model_storage *s)
 {
     int n_laws = 0, n_values = 0;
