@@ -119,9 +119,11 @@ static int joint_is_stiff(const occ_data *d, int j)
     link_pose(d, jt->child, pc, Rc);
     for (int l = 0; l < jt->n_laws; l++) {
         const occ_passive_law *law = &jt->laws[l];
-        /* bushing translations: their own damping (no settling damping), against the masses */
-        int translation = jt->kind == OCC_JOINTKIND_PRISMATIC || law->dof >= 3;
-        double c = law->damping + (translation ? 0 : d->extra_damping) +
+        /* translations against the masses; a bushing's with their own damping only (no
+         * settling damping), as sim_apply_passive applies them */
+        int bushing_translation = law->dof >= 3;
+        int translation = jt->kind == OCC_JOINTKIND_PRISMATIC || bushing_translation;
+        double c = law->damping + (bushing_translation ? 0 : d->extra_damping) +
                    (d->def.implicit_stiffness ? h * law->max_stiffness : 0);
         double a[3], inv = 0;
         if (jt->n_dof == 1) occ_mat_vec(RJ, jt->axis, a);

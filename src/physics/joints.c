@@ -305,7 +305,7 @@ int sim_apply_passive(occ_data *d, int j, double h)
             int a = jt->laws[l].dof;
             if (a < 3) continue;
             if (first >= 0) d->dt.D[first + a] = c_law[a] + c_stiff[a];
-            else F[a - 3] -= jt->laws[l].damping * qd[a];
+            else F[a - 3] -= c_law[a] * qd[a];
         }
         occ_mat_vec(RJ, F, Fw);
         link_pose(d, jt->child, pc, Rc);
